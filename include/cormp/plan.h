@@ -1,0 +1,159 @@
+/*
+ * cormp planner: context, output and the one entry point cormp_step().
+ *
+ * The core has no LCM, no clock, no I/O and no heap: the caller owns the
+ * context (usually one static instance), passes the time in, and reads a
+ * complete decision trace out. Same context state + same world + same time
+ * gives the same output bytes.
+ */
+#ifndef CORMP_PLAN_H
+#define CORMP_PLAN_H
+
+#include <stdint.h>
+
+#include "cormp/params.h"
+#include "cormp/status.h"
+#include "cormp/world.h"
+
+/* Why a maneuver is not feasible: the first rule that rejected it, in the
+ * order the rules are checked (this order). */
+typedef enum {
+    CORMP_REJ_NONE = 0,        /* feasible */
+    CORMP_REJ_INPUT = 1,       /* the world snapshot was invalid: nothing is planned on it */
+    CORMP_REJ_NO_LANE = 2,     /* the target lane does not exist (or ends within the maneuver) */
+    CORMP_REJ_LANE_TYPE = 3,   /* target lane is a shoulder or emergency lane */
+    CORMP_REJ_RESTRICTED = 4,  /* target lane is restricted (bus, HOV, closed) */
+    CORMP_REJ_SOLID_LINE = 5,  /* a solid or double line (or road edge) would be crossed */
+    CORMP_REJ_DWELL = 6,       /* another lateral decision too soon after the last one */
+    CORMP_REJ_COMMITTED = 7,   /* a lane change in progress is held (no other lateral move) */
+    CORMP_REJ_SPEED_LIMIT = 8, /* the speed profile would exceed the speed limit */
+    CORMP_REJ_DYNAMICS = 9,    /* needs accel or jerk beyond the hard bounds */
+    CORMP_REJ_RED_LIGHT = 10,  /* would cross a stop line on red (or unknown) */
+    CORMP_REJ_AMBER_LIGHT = 11,/* would cross on amber although stopping is comfortable */
+    CORMP_REJ_CROSSWALK = 12,  /* would enter a crosswalk with a pedestrian on or about to enter it */
+    CORMP_REJ_COLLISION = 13,  /* inflated footprints overlap a predicted object */
+    CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s */
+    CORMP_REJ_COUNT = 15
+} cormp_reject_t;
+
+/* Resource state from its mu (thresholds in params). */
+typedef enum {
+    CORMP_S_ACQUIRED = 0,
+    CORMP_S_DESIRED = 1,
+    CORMP_S_THREATENED = 2,
+    CORMP_S_LOSS = 3,
+    CORMP_S_COUNT = 4
+} cormp_state_t;
+
+/* Lateral mode of the planner across cycles. */
+typedef enum {
+    CORMP_LAT_KEEP = 0,       /* following a lane */
+    CORMP_LAT_CHANGING = 1,   /* committed lane change toward target_lane_id */
+    CORMP_LAT_ABORTING = 2,   /* lane change became unsafe: returning to the origin lane */
+    CORMP_LAT_COUNT = 3
+} cormp_lat_mode_t;
+
+/* Why the decision is a fallback (0 = it is not). */
+typedef enum {
+    CORMP_FB_NONE = 0,
+    CORMP_FB_INVALID_INPUT = 1,  /* the snapshot failed validation */
+    CORMP_FB_NONE_FEASIBLE = 2,  /* no maneuver is feasible: strongest allowed braking */
+    CORMP_FB_STALE_INPUT = 3,    /* set by the daemon / replay: an input is stale or missing */
+    CORMP_FB_COUNT = 4
+} cormp_fallback_t;
+
+#define CORMP_BEZIER_POINTS 4
+
+typedef struct {
+    uint8_t feasible;             /* 1 or 0 */
+    uint8_t reject;               /* cormp_reject_t */
+    double mu[CORMP_N_RESOURCES]; /* [0, 1]; 0 when infeasible */
+    uint8_t state[CORMP_N_RESOURCES]; /* cormp_state_t */
+    double value;                 /* V = sum w*mu; 0 when infeasible */
+    double ttc_min_s;             /* smallest TTC over the horizon (1e3 if none) */
+    double min_gap_m;             /* smallest longitudinal gap to a same-lane object (1e3 if none) */
+    double target_speed_mps;      /* speed at the end of the horizon */
+    double accel_mps2;            /* commanded longitudinal acceleration (first segment) */
+    double end_s_m;               /* distance travelled over the horizon */
+    int8_t target_lane_rel;       /* lane reached at the end of the maneuver */
+    /* Path as a cubic Bezier curve in the ego frame, control points P0..P3. */
+    double ctrl_x_m[CORMP_BEZIER_POINTS];
+    double ctrl_y_m[CORMP_BEZIER_POINTS];
+} cormp_eval_t;
+
+typedef struct {
+    uint64_t cycle;               /* counts cormp_step calls since init */
+    int64_t now_us;               /* time passed to cormp_step */
+    int64_t world_utime_us;       /* the snapshot's utime */
+    int32_t status;               /* cormp_status_t of the validation */
+    uint8_t maneuver;             /* the decision, cormp_maneuver_t */
+    uint8_t fallback;             /* cormp_fallback_t; 0 = normal decision */
+    uint8_t lat_mode;             /* cormp_lat_mode_t after this cycle */
+    int8_t target_lane_rel;       /* lane the decision drives to (relative index) */
+    int32_t target_lane_id;       /* its perception id (-1 if unknown) */
+    double target_speed_mps;
+    double accel_cmd_mps2;        /* longitudinal acceleration of the decision */
+    double margin;                /* V(best) - V(runner-up); 1 if only one feasible, 0 on fallback */
+    int8_t runner_up;             /* maneuver with the second highest V, -1 if none */
+    int8_t ap_lane_rel;           /* the a-priori lane used this cycle */
+    uint8_t profile;              /* cormp_profile_t */
+    double weights[CORMP_N_RESOURCES];
+    uint16_t n_interacting;       /* objects selected by scenario recognition */
+    cormp_eval_t eval[CORMP_N_MANEUVERS];
+} cormp_output_t;
+
+/* Planner context: all state that persists across cycles. Owned by the
+ * caller; treat the fields as private (read-only for diagnostics). */
+typedef struct {
+    cormp_params_t params;
+    double weights[CORMP_N_RESOURCES];
+    uint64_t cycle;
+    int64_t last_now_us;          /* INT64_MIN before the first step */
+    uint8_t has_last;
+    uint8_t last_maneuver;
+    uint8_t lat_mode;             /* cormp_lat_mode_t */
+    int32_t lc_target_lane_id;    /* committed lane change target */
+    int32_t lc_origin_lane_id;    /* where it started, for an abort */
+    int64_t lc_start_us;
+    int64_t last_lateral_us;      /* time of the last lateral decision (start or end of a change) */
+    uint8_t has_lateral;
+} cormp_ctx_t;
+
+/* Initialise ctx with params (copied). Validates params first: on error ctx
+ * is left initialised with the defaults and the error is returned. */
+CORMP_CHECK cormp_status_t cormp_init(cormp_ctx_t *ctx, const cormp_params_t *params);
+
+/* Replace the parameters at run time (e.g. a profile switch). The lateral
+ * commitment state is kept. Invalid params are refused and nothing changes. */
+CORMP_CHECK cormp_status_t cormp_set_params(cormp_ctx_t *ctx, const cormp_params_t *params);
+
+/* Validate a world snapshot without planning. */
+CORMP_CHECK cormp_status_t cormp_world_validate(const cormp_world_t *w);
+
+/*
+ * Run one planning cycle: scenario recognition, identification, evaluation,
+ * decision. now_us must be strictly greater than the previous call's.
+ *
+ * Always fills *out (when out is non-NULL): on invalid input the decision is
+ * the fallback (strongest allowed braking, CORMP_M_STOP) with out->fallback
+ * and out->status set, and the returned status says why. Returns CORMP_OK on
+ * a normal decision, also when that decision is the none-feasible fallback.
+ */
+CORMP_CHECK cormp_status_t cormp_step(cormp_ctx_t *ctx, const cormp_world_t *world, int64_t now_us,
+                                      cormp_output_t *out);
+
+/* Fill *out with a fallback decision for a cycle in which no world could be
+ * planned on (stale or missing inputs in the daemon). Counts as a cycle. */
+void cormp_fallback(cormp_ctx_t *ctx, int64_t now_us, uint8_t reason, cormp_output_t *out);
+
+/* Names: "ttc", "red_light", ...; "acquired", ...; "keep", ... never NULL. */
+const char *cormp_reject_str(int r);
+const char *cormp_state_str(int s);
+const char *cormp_lat_mode_str(int m);
+const char *cormp_fallback_str(int f);
+
+/* One-line human explanation of a decision into buf (always NUL-terminated,
+ * truncated to len). Returns the number of characters written. */
+int cormp_explain(const cormp_output_t *out, char *buf, int len);
+
+#endif /* CORMP_PLAN_H */

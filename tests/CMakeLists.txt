@@ -1,0 +1,6 @@
+# One CMocka executable per module; each module folder registers its own.
+foreach(dir core lcm daemon replay sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
