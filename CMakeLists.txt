@@ -21,7 +21,7 @@ target_compile_options(cormp_warnings INTERFACE
   -Wmissing-prototypes -Wdouble-promotion -Wformat=2 -Werror)
 
 add_subdirectory(src/core)
-foreach(dir src/lcm src/daemon tools/replay tools/echo bench)
+foreach(dir lcmtypes src/lcm src/daemon tools/replay tools/echo tools/sim bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -23,15 +23,20 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # Python tools (converter, plots, bridges) live in a project venv, pinned.
-req="$here/tools/requirements.txt"
-if [ -f "$req" ] && [ "${CORMP_SETUP_PYTHON:-1}" = 1 ]; then
+# tools/requirements.txt: analysis, conversion and plots; tools/sim/requirements.txt:
+# the simulator bridges (large; skipped with CORMP_SETUP_SIM=0).
+reqs=()
+[ -f "$here/tools/requirements.txt" ] && reqs+=("$here/tools/requirements.txt")
+[ -f "$here/tools/sim/requirements.txt" ] && [ "${CORMP_SETUP_SIM:-1}" = 1 ] && reqs+=("$here/tools/sim/requirements.txt")
+if [ ${#reqs[@]} -gt 0 ] && [ "${CORMP_SETUP_PYTHON:-1}" = 1 ]; then
   venv="$here/.venv"
   [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
   stamp="$venv/.req.sha"
-  sum=$(sha256sum "$req" | cut -d' ' -f1)
+  sum=$(cat "${reqs[@]}" | sha256sum | cut -d' ' -f1)
   if [ "$(cat "$stamp" 2>/dev/null)" != "$sum" ]; then
     echo "setup: installing Python requirements into .venv"
-    "$venv/bin/pip" install -q --disable-pip-version-check -r "$req"
+    args=(); for r in "${reqs[@]}"; do args+=(-r "$r"); done
+    "$venv/bin/pip" install -q --disable-pip-version-check "${args[@]}"
     echo "$sum" > "$stamp"
   fi
 fi

@@ -1,8 +1,9 @@
 /*
  * cormp world snapshot: everything the planner knows about one instant.
  *
- * Frame: the ego frame, origin at the ego's rear axle projected on the road,
- * x forward along the ego's heading, y to the left, z up. Metres, seconds,
+ * Frame: the ego frame, origin at the centre of the ego's footprint, x forward
+ * along the ego's heading, y to the left, z up. The ego's front bumper is at
+ * x = ego.length_m / 2. Metres, seconds,
  * radians, m/s, m/s^2. All velocities are ground velocities expressed in the
  * ego frame axes (not relative to the ego).
  *
