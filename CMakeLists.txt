@@ -12,6 +12,26 @@ include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 
 option(CORMP_BUILD_TESTS "Build the CMocka tests" ON)
+option(CORMP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CORMP_COVERAGE "Build with gcov instrumentation for coverage reports" OFF)
+option(CORMP_HARDEN "Stack protector, _FORTIFY_SOURCE, PIE, full RELRO" ON)
+
+if(CORMP_HARDEN)
+  include(CheckPIESupported)
+  check_pie_supported()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fstack-protector-strong
+    "$<$<NOT:$<CONFIG:Debug>>:-D_FORTIFY_SOURCE=2>")
+  add_link_options(-Wl,-z,relro -Wl,-z,now)
+endif()
+if(CORMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CORMP_COVERAGE)
+  add_compile_options(--coverage -O0)
+  add_link_options(--coverage)
+endif()
 
 # Strict warnings, errors on project code only. Generated LCM code is compiled
 # in its own target without this interface.
