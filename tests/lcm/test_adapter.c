@@ -1,0 +1,616 @@
+/*
+ * Adapter unit tests: a valid message of every channel is accepted and
+ * converted; every kind of invalid message is rejected with its reason,
+ * counted, and leaves the latest valid data in place.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "adapter.h"
+#include "testmsg.h"
+
+#define T0 1000000000LL /* a receiver time, us */
+
+static cormp_adapter_t ad;
+static uint8_t buf[TESTMSG_MAX_BYTES];
+static cormp_ego_msg_t ego;
+static cormp_objects_msg_t objs;
+static cormp_road_msg_t road;
+static cormp_signals_msg_t sig;
+static cormp_route_msg_t route;
+static cormp_command_msg_t cmd;
+static cormp_world_t world;
+
+static int setup(void **state)
+{
+    cormp_adapter_config_t cfg;
+    (void)state;
+    cormp_adapter_config_default(&cfg);
+    assert_int_equal(cormp_adapter_init(&ad, &cfg), CORMP_OK);
+    return 0;
+}
+
+static cormp_status_t send_ego(int64_t now)
+{
+    return cormp_adapter_handle(&ad, CORMP_CH_EGO, buf, testmsg_encode_ego(&ego, buf), now);
+}
+static cormp_status_t send_objs(int64_t now)
+{
+    return cormp_adapter_handle(&ad, CORMP_CH_OBJECTS, buf, testmsg_encode_objects(&objs, buf), now);
+}
+static cormp_status_t send_road(int64_t now)
+{
+    return cormp_adapter_handle(&ad, CORMP_CH_ROAD, buf, testmsg_encode_road(&road, buf), now);
+}
+static cormp_status_t send_sig(int64_t now)
+{
+    return cormp_adapter_handle(&ad, CORMP_CH_SIGNALS, buf, testmsg_encode_signals(&sig, buf), now);
+}
+static cormp_status_t send_route(int64_t now)
+{
+    return cormp_adapter_handle(&ad, CORMP_CH_ROUTE, buf, testmsg_encode_route(&route, buf), now);
+}
+static cormp_status_t send_cmd(int64_t now)
+{
+    return cormp_adapter_handle(&ad, CORMP_CH_COMMAND, buf, testmsg_encode_command(&cmd, buf), now);
+}
+
+/* One valid message on each required channel at utime t. */
+static void send_valid_scene(int64_t t, int64_t seq)
+{
+    testmsg_ego(&ego, t, seq);
+    testmsg_objects(&objs, t, seq, 2);
+    testmsg_road(&road, t, seq);
+    assert_int_equal(send_ego(t), CORMP_OK);
+    assert_int_equal(send_objs(t), CORMP_OK);
+    assert_int_equal(send_road(t), CORMP_OK);
+}
+
+/* The rejection was counted on ch under reason r and nowhere else on ch. */
+static void assert_rejected_once(int ch, int r)
+{
+    assert_int_equal(cormp_adapter_rejected(&ad, ch, r), 1);
+    assert_int_equal(cormp_adapter_rejected(&ad, ch, -1), 1);
+    assert_int_equal(ad.ch[ch].last_reason, r);
+}
+
+static void test_defaults_and_names(void **state)
+{
+    (void)state;
+    assert_int_equal(cormp_adapter_channel_of(&ad, "CORMP_EGO"), CORMP_CH_EGO);
+    assert_int_equal(cormp_adapter_channel_of(&ad, "CORMP_COMMAND"), CORMP_CH_COMMAND);
+    assert_int_equal(cormp_adapter_channel_of(&ad, "CORMP_MANEUVER"), -1);
+    assert_int_equal(cormp_adapter_channel_of(&ad, "nope"), -1);
+    assert_string_equal(ad.cfg.out_maneuver, "CORMP_MANEUVER");
+    assert_string_equal(cormp_channel_str(CORMP_CH_SIGNALS), "signals");
+    assert_string_equal(cormp_rx_reason_str(CORMP_RX_FINGERPRINT), "fingerprint");
+    assert_string_equal(cormp_rx_reason_str(99), "invalid");
+    assert_true(cormp_adapter_size() == sizeof(cormp_adapter_t));
+}
+
+static void test_config_validation(void **state)
+{
+    cormp_adapter_config_t cfg;
+    const char *bad = NULL;
+    (void)state;
+    cormp_adapter_config_default(&cfg);
+    strcpy(cfg.name[CORMP_CH_ROAD], "CORMP_EGO");
+    assert_int_equal(cormp_adapter_config_validate(&cfg, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "channel_road");
+
+    cormp_adapter_config_default(&cfg);
+    strcpy(cfg.out_status, "CORMP_MANEUVER");
+    assert_int_equal(cormp_adapter_config_validate(&cfg, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "channel_status");
+
+    cormp_adapter_config_default(&cfg);
+    cfg.name[CORMP_CH_ROUTE][0] = '\0';
+    assert_int_equal(cormp_adapter_init(&ad, &cfg), CORMP_ERR_CONFIG);
+    /* refused: the adapter runs on the defaults */
+    assert_int_equal(cormp_adapter_channel_of(&ad, "CORMP_ROUTE"), CORMP_CH_ROUTE);
+
+    cormp_adapter_config_default(&cfg);
+    cfg.stale_us[CORMP_CH_EGO] = -1;
+    assert_int_equal(cormp_adapter_config_validate(&cfg, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "stale_ego_ms");
+    assert_int_equal(cormp_adapter_config_validate(NULL, &bad), CORMP_ERR_NULL);
+}
+
+static void test_valid_scene_builds_world(void **state)
+{
+    uint8_t mask = 0xff;
+    int64_t age[CORMP_N_CHANNELS];
+    (void)state;
+    send_valid_scene(T0 - 20000, 1);
+    testmsg_signals(&sig, T0 - 10000, 1);
+    assert_int_equal(send_sig(T0), CORMP_OK);
+    testmsg_route(&route, T0 - 10000, 1);
+    assert_int_equal(send_route(T0), CORMP_OK);
+
+    assert_int_equal(cormp_adapter_build_world(&ad, T0, &world, &mask, age), CORMP_OK);
+    assert_int_equal(mask, 0);
+    assert_int_equal(age[CORMP_CH_EGO], 20000);
+    assert_int_equal(age[CORMP_CH_SIGNALS], 10000);
+    assert_int_equal(age[CORMP_CH_COMMAND], -1);
+    assert_int_equal(world.utime_us, T0 - 20000);
+    assert_true(world.ego.speed_mps == 20.0);
+    assert_true(world.ego.length_m == 4.5);
+    assert_int_equal(world.n_obj, 2);
+    assert_int_equal(world.obj[1].id, 101);
+    assert_true(world.obj[1].x_m == 60.0);
+    assert_int_equal(world.obj[0].cls, CORMP_CLASS_CAR);
+    assert_int_equal(world.n_lane, 2);
+    assert_int_equal(world.lane[1].rel_index, 1);
+    assert_int_equal(world.lane[0].mark_right, CORMP_MARK_ROAD_EDGE);
+    assert_int_equal(world.n_light, 1);
+    assert_int_equal(world.light[0].state, CORMP_LIGHT_GREEN);
+    assert_int_equal(world.n_crosswalk, 1);
+    assert_int_equal(world.route.valid, 1);
+    assert_true(world.route.dist_to_required_m == 1000.0);
+    assert_true(ad.odom_x_m == 100.0);
+    assert_int_equal(cormp_adapter_received(&ad, CORMP_CH_EGO), 1);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, -1), 0);
+}
+
+static void test_missing_and_stale(void **state)
+{
+    uint8_t mask = 0;
+    int64_t age[CORMP_N_CHANNELS];
+    (void)state;
+    assert_int_equal(cormp_adapter_build_world(&ad, T0, &world, &mask, age), CORMP_ERR_MISSING);
+    /* ego, objects, road, signals have limits; route and command have none */
+    assert_int_equal(mask, 0x0f);
+    assert_int_equal(age[CORMP_CH_OBJECTS], -1);
+    assert_int_equal(cormp_adapter_fallback_of(CORMP_ERR_MISSING), CORMP_FB_STALE_INPUT);
+
+    send_valid_scene(T0, 1);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 + 300000, &world, &mask, age), CORMP_OK);
+    assert_int_equal(mask, 1u << CORMP_CH_SIGNALS); /* signals never came: optional, flagged */
+
+    /* objects stop: 1 us past the 300 ms limit */
+    testmsg_ego(&ego, T0 + 200000, 2);
+    assert_int_equal(send_ego(T0 + 200000), CORMP_OK);
+    testmsg_road(&road, T0 + 200000, 2);
+    assert_int_equal(send_road(T0 + 200000), CORMP_OK);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 + 300001, &world, &mask, age), CORMP_ERR_STALE);
+    assert_int_equal(mask, (1u << CORMP_CH_OBJECTS) | (1u << CORMP_CH_SIGNALS));
+    assert_int_equal(age[CORMP_CH_OBJECTS], 300001);
+    assert_int_equal(world.n_obj, 0); /* stale content is not handed on */
+    assert_int_equal(cormp_adapter_fallback_of(CORMP_ERR_STALE), CORMP_FB_STALE_INPUT);
+}
+
+static void test_stale_optional_signals_left_out(void **state)
+{
+    uint8_t mask = 0;
+    (void)state;
+    send_valid_scene(T0, 1);
+    testmsg_signals(&sig, T0, 1);
+    assert_int_equal(send_sig(T0), CORMP_OK);
+    send_valid_scene(T0 + 400000, 2);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 + 500001, &world, &mask, NULL), CORMP_OK);
+    assert_int_equal(mask, 1u << CORMP_CH_SIGNALS);
+    assert_int_equal(world.n_light, 0);
+    assert_int_equal(world.n_crosswalk, 0);
+}
+
+static void test_decode_truncated(void **state)
+{
+    int n;
+    (void)state;
+    testmsg_ego(&ego, T0, 1);
+    n = testmsg_encode_ego(&ego, buf);
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_CH_EGO, buf, n - 1, T0), CORMP_ERR_DECODE);
+    assert_rejected_once(CORMP_CH_EGO, CORMP_RX_DECODE);
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_CH_EGO, buf, 3, T0), CORMP_ERR_DECODE);
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_CH_EGO, NULL, 100, T0), CORMP_ERR_DECODE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_DECODE), 3);
+    assert_int_equal(cormp_adapter_received(&ad, CORMP_CH_EGO), 3);
+    assert_false(ad.ch[CORMP_CH_EGO].have);
+}
+
+static void test_wrong_type_is_fingerprint(void **state)
+{
+    int n;
+    (void)state;
+    testmsg_ego(&ego, T0, 1);
+    n = testmsg_encode_ego(&ego, buf);
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_CH_OBJECTS, buf, n, T0), CORMP_ERR_DECODE);
+    assert_rejected_once(CORMP_CH_OBJECTS, CORMP_RX_FINGERPRINT);
+}
+
+static void test_trailing_bytes_is_size(void **state)
+{
+    int n;
+    (void)state;
+    testmsg_route(&route, T0, 1);
+    n = testmsg_encode_route(&route, buf);
+    buf[n] = 0;
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_CH_ROUTE, buf, n + 1, T0), CORMP_ERR_DECODE);
+    assert_rejected_once(CORMP_CH_ROUTE, CORMP_RX_SIZE);
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_CH_ROUTE, buf, CORMP_MSG_MAX_BYTES + 1, T0),
+                     CORMP_ERR_DECODE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROUTE, CORMP_RX_SIZE), 2);
+}
+
+static void test_counts_over_capacity(void **state)
+{
+    (void)state;
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.n_obj = 65;
+    assert_int_equal(send_objs(T0), CORMP_ERR_CAPACITY);
+    objs.n_obj = -1;
+    assert_int_equal(send_objs(T0), CORMP_ERR_CAPACITY);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_COUNT), 2);
+
+    testmsg_road(&road, T0, 1);
+    road.n_lane = 9;
+    assert_int_equal(send_road(T0), CORMP_ERR_CAPACITY);
+    assert_rejected_once(CORMP_CH_ROAD, CORMP_RX_COUNT);
+
+    testmsg_signals(&sig, T0, 1);
+    sig.n_crosswalk = 5;
+    assert_int_equal(send_sig(T0), CORMP_ERR_CAPACITY);
+    assert_rejected_once(CORMP_CH_SIGNALS, CORMP_RX_COUNT);
+}
+
+static void test_not_finite(void **state)
+{
+    (void)state;
+    testmsg_ego(&ego, T0, 1);
+    ego.speed_mps = NAN;
+    assert_int_equal(send_ego(T0), CORMP_ERR_NOT_FINITE);
+    assert_rejected_once(CORMP_CH_EGO, CORMP_RX_NOT_FINITE);
+
+    testmsg_objects(&objs, T0, 1, 3);
+    objs.obj[2].vy_mps = INFINITY;
+    assert_int_equal(send_objs(T0), CORMP_ERR_NOT_FINITE);
+    assert_rejected_once(CORMP_CH_OBJECTS, CORMP_RX_NOT_FINITE);
+
+    /* a NaN beyond n_obj is not looked at */
+    testmsg_objects(&objs, T0, 1, 3);
+    objs.obj[10].x_m = NAN;
+    assert_int_equal(send_objs(T0), CORMP_OK);
+
+    testmsg_road(&road, T0, 1);
+    road.lane[1].c[3] = -INFINITY;
+    assert_int_equal(send_road(T0), CORMP_ERR_NOT_FINITE);
+    testmsg_route(&route, T0, 1);
+    route.dist_to_required_m = NAN;
+    assert_int_equal(send_route(T0), CORMP_ERR_NOT_FINITE);
+    testmsg_signals(&sig, T0, 1);
+    sig.light[0].stop_line_x_m = NAN;
+    assert_int_equal(send_sig(T0), CORMP_ERR_NOT_FINITE);
+}
+
+static void test_enums_out_of_range(void **state)
+{
+    (void)state;
+    testmsg_objects(&objs, T0, 1, 1);
+    objs.obj[0].cls = 7;
+    assert_int_equal(send_objs(T0), CORMP_ERR_ENUM);
+    assert_rejected_once(CORMP_CH_OBJECTS, CORMP_RX_ENUM);
+
+    testmsg_road(&road, T0, 1);
+    road.lane[0].mark_left = 5;
+    assert_int_equal(send_road(T0), CORMP_ERR_ENUM);
+    testmsg_road(&road, T0, 1);
+    road.lane[1].type = -1;
+    assert_int_equal(send_road(T0), CORMP_ERR_ENUM);
+    testmsg_road(&road, T0, 1);
+    road.lane[1].restricted = 2;
+    assert_int_equal(send_road(T0), CORMP_ERR_ENUM);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROAD, CORMP_RX_ENUM), 3);
+
+    testmsg_signals(&sig, T0, 1);
+    sig.light[0].state = 4;
+    assert_int_equal(send_sig(T0), CORMP_ERR_ENUM);
+    testmsg_route(&route, T0, 1);
+    route.valid = 2;
+    assert_int_equal(send_route(T0), CORMP_ERR_ENUM);
+    testmsg_command(&cmd, T0, 1, 2, -1);
+    assert_int_equal(send_cmd(T0), CORMP_ERR_ENUM);
+    testmsg_command(&cmd, T0, 1, -1, 4);
+    assert_int_equal(send_cmd(T0), CORMP_ERR_ENUM);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_COMMAND, CORMP_RX_ENUM), 2);
+    assert_int_equal(cormp_adapter_take_command(&ad, NULL), 0);
+}
+
+static void test_values_out_of_range(void **state)
+{
+    (void)state;
+    testmsg_ego(&ego, T0, 1);
+    ego.speed_mps = -0.1;
+    assert_int_equal(send_ego(T0), CORMP_ERR_RANGE);
+    testmsg_ego(&ego, T0, 1);
+    ego.width_m = 0.0;
+    assert_int_equal(send_ego(T0), CORMP_ERR_RANGE);
+    testmsg_ego(&ego, T0, 1);
+    ego.heading_rad = 3.5;
+    assert_int_equal(send_ego(T0), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_RANGE), 3);
+
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[1].exist_prob = 1.5;
+    assert_int_equal(send_objs(T0), CORMP_ERR_RANGE);
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[0].id = -4;
+    assert_int_equal(send_objs(T0), CORMP_ERR_RANGE);
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[0].pos_std_m = -1.0;
+    assert_int_equal(send_objs(T0), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_RANGE), 3);
+
+    testmsg_road(&road, T0, 1);
+    road.lane[0].x_end_m = road.lane[0].x_start_m;
+    assert_int_equal(send_road(T0), CORMP_ERR_RANGE);
+    testmsg_road(&road, T0, 1);
+    road.lane[1].speed_limit_mps = 0.0;
+    assert_int_equal(send_road(T0), CORMP_ERR_RANGE);
+
+    testmsg_signals(&sig, T0, 1);
+    sig.crosswalk[0].y_left_m = sig.crosswalk[0].y_right_m;
+    assert_int_equal(send_sig(T0), CORMP_ERR_RANGE);
+    testmsg_route(&route, T0, 1);
+    route.dist_to_required_m = -1.0;
+    assert_int_equal(send_route(T0), CORMP_ERR_RANGE);
+
+    /* custom ranking that is not a permutation */
+    testmsg_command(&cmd, T0, 1, -1, CORMP_PROFILE_CUSTOM);
+    memcpy(cmd.rank, (const int8_t[6]){1, 2, 3, 4, 5, 5}, 6);
+    assert_int_equal(send_cmd(T0), CORMP_ERR_RANGE);
+    assert_rejected_once(CORMP_CH_COMMAND, CORMP_RX_RANGE);
+}
+
+static void test_utime_must_increase(void **state)
+{
+    (void)state;
+    testmsg_ego(&ego, T0, 1);
+    assert_int_equal(send_ego(T0), CORMP_OK);
+    testmsg_ego(&ego, T0, 2); /* same utime, newer seq */
+    assert_int_equal(send_ego(T0), CORMP_ERR_TIME);
+    testmsg_ego(&ego, T0 - 1, 3);
+    assert_int_equal(send_ego(T0), CORMP_ERR_TIME);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_UTIME), 2);
+    /* old data does not make the channel invalid: the latest accepted is newer */
+    assert_false(ad.ch[CORMP_CH_EGO].invalid);
+    assert_int_equal(ad.ch[CORMP_CH_EGO].seq, 1);
+}
+
+static void test_seq_must_increase_and_may_restart_after_stale(void **state)
+{
+    (void)state;
+    testmsg_ego(&ego, T0, 7);
+    assert_int_equal(send_ego(T0), CORMP_OK);
+    testmsg_ego(&ego, T0 + 1000, 7);
+    assert_int_equal(send_ego(T0 + 1000), CORMP_ERR_SEQUENCE);
+    testmsg_ego(&ego, T0 + 2000, 1);
+    assert_int_equal(send_ego(T0 + 2000), CORMP_ERR_SEQUENCE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_SEQ), 2);
+    /* the publisher restarted: after the 300 ms limit its seq 1 is accepted */
+    testmsg_ego(&ego, T0 + 400000, 1);
+    assert_int_equal(send_ego(T0 + 400000), CORMP_OK);
+    assert_int_equal(ad.ch[CORMP_CH_EGO].seq, 1);
+}
+
+static void test_future_utime(void **state)
+{
+    (void)state;
+    testmsg_ego(&ego, T0 + 1000001, 1);
+    assert_int_equal(send_ego(T0), CORMP_ERR_TIME);
+    assert_rejected_once(CORMP_CH_EGO, CORMP_RX_FUTURE);
+    testmsg_ego(&ego, T0 + 1000000, 2); /* exactly at the limit: fine */
+    assert_int_equal(send_ego(T0), CORMP_OK);
+}
+
+static void test_duplicate_ids(void **state)
+{
+    (void)state;
+    testmsg_objects(&objs, T0, 1, 5);
+    objs.obj[4].id = objs.obj[1].id;
+    assert_int_equal(send_objs(T0), CORMP_ERR_DUPLICATE);
+    assert_rejected_once(CORMP_CH_OBJECTS, CORMP_RX_DUPLICATE_ID);
+
+    testmsg_road(&road, T0, 1);
+    road.lane[1].rel_index = 0; /* two ego lanes */
+    assert_int_equal(send_road(T0), CORMP_ERR_DUPLICATE);
+    testmsg_road(&road, T0, 1);
+    road.lane[1].id = road.lane[0].id;
+    assert_int_equal(send_road(T0), CORMP_ERR_DUPLICATE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROAD, CORMP_RX_DUPLICATE_ID), 2);
+}
+
+static void test_no_ego_lane(void **state)
+{
+    (void)state;
+    testmsg_road(&road, T0, 1);
+    road.lane[0].rel_index = -1;
+    assert_int_equal(send_road(T0), CORMP_ERR_NO_EGO_LANE);
+    testmsg_road(&road, T0, 1);
+    road.n_lane = 0;
+    assert_int_equal(send_road(T0), CORMP_ERR_NO_EGO_LANE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROAD, CORMP_RX_NO_EGO_LANE), 2);
+}
+
+static void test_unknown_channel(void **state)
+{
+    (void)state;
+    testmsg_ego(&ego, T0, 1);
+    assert_int_equal(cormp_adapter_handle(&ad, -1, buf, testmsg_encode_ego(&ego, buf), T0), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_adapter_handle(&ad, CORMP_N_CHANNELS, buf, 8, T0), CORMP_ERR_RANGE);
+    assert_int_equal(ad.unknown_channel, 2);
+    assert_int_equal(cormp_adapter_received(&ad, CORMP_CH_EGO), 0);
+}
+
+static void test_rejected_message_keeps_latest_but_blocks_planning(void **state)
+{
+    uint8_t mask = 0;
+    cormp_status_t st;
+    (void)state;
+    send_valid_scene(T0, 1);
+    testmsg_objects(&objs, T0 + 50000, 2, 3);
+    objs.obj[0].exist_prob = NAN;
+    assert_int_equal(send_objs(T0 + 50000), CORMP_ERR_NOT_FINITE);
+    st = cormp_adapter_build_world(&ad, T0 + 60000, &world, &mask, NULL);
+    assert_int_equal(st, CORMP_ERR_NOT_FINITE);
+    assert_int_equal(cormp_adapter_fallback_of(st), CORMP_FB_INVALID_INPUT);
+    assert_int_equal(world.n_obj, 2); /* the latest valid objects, not the bad ones */
+    assert_int_equal(mask, 1u << CORMP_CH_SIGNALS);
+
+    /* the next valid message clears it */
+    testmsg_objects(&objs, T0 + 100000, 3, 3);
+    assert_int_equal(send_objs(T0 + 100000), CORMP_OK);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 + 110000, &world, &mask, NULL), CORMP_OK);
+    assert_int_equal(world.n_obj, 3);
+    assert_int_equal(cormp_adapter_received(&ad, CORMP_CH_OBJECTS), 3);
+    assert_int_equal(ad.ch[CORMP_CH_OBJECTS].accepted, 2);
+}
+
+static void test_command_taken_once_newest_wins(void **state)
+{
+    cormp_adapter_command_t c;
+    (void)state;
+    testmsg_command(&cmd, T0, 1, 1, CORMP_PROFILE_AGGRESSIVE);
+    assert_int_equal(send_cmd(T0), CORMP_OK);
+    testmsg_command(&cmd, T0 + 1, 2, -1, CORMP_PROFILE_CUSTOM);
+    memcpy(cmd.rank, (const int8_t[6]){6, 5, 4, 3, 2, 1}, 6);
+    assert_int_equal(send_cmd(T0 + 1), CORMP_OK);
+    assert_int_equal(cormp_adapter_take_command(&ad, &c), 1);
+    assert_int_equal(c.engage, -1);
+    assert_int_equal(c.profile, CORMP_PROFILE_CUSTOM);
+    assert_int_equal(c.rank[0], 6);
+    assert_int_equal(c.rank[5], 1);
+    assert_int_equal(cormp_adapter_take_command(&ad, &c), 0);
+}
+
+static void test_encode_maneuver_round_trip(void **state)
+{
+    static cormp_output_t out;
+    static cormp_maneuver_msg_t m;
+    cormp_maneuver_meta_t meta;
+    int n, i;
+    (void)state;
+    memset(&out, 0, sizeof out);
+    memset(&meta, 0, sizeof meta);
+    out.cycle = 42;
+    out.world_utime_us = T0 - 5;
+    out.maneuver = CORMP_M_CLL;
+    out.fallback = CORMP_FB_NONE;
+    out.profile = CORMP_PROFILE_AGGRESSIVE;
+    out.runner_up = CORMP_M_KLS;
+    out.target_lane_rel = 1;
+    out.target_lane_id = 2;
+    out.margin = 0.125;
+    out.eval[CORMP_M_CLR].reject = CORMP_REJ_NO_LANE;
+    out.eval[CORMP_M_CLL].feasible = 1;
+    out.eval[CORMP_M_CLL].mu[CORMP_R_SAFETY] = 0.75;
+    out.eval[CORMP_M_CLL].value = 0.5;
+    out.eval[CORMP_M_CLL].ctrl_y_m[3] = 3.5;
+    meta.now_us = T0;
+    meta.stale_mask = 0x08;
+    meta.engaged = 1;
+    meta.compute_us = 123;
+    for (i = 0; i < CORMP_N_CHANNELS; i++) {
+        meta.age_us[i] = i * 10;
+    }
+    n = cormp_adapter_encode_maneuver(&ad, &out, &meta, buf, CORMP_MANEUVER_MAX_BYTES);
+    assert_true(n > 0);
+    assert_int_equal(cormp_maneuver_msg_t_decode(buf, 0, n, &m), n);
+    assert_int_equal(m.utime, T0);
+    assert_int_equal(m.seq, 1);
+    assert_int_equal(m.cycle, 42);
+    assert_int_equal(m.world_utime, T0 - 5);
+    assert_int_equal(m.maneuver, CORMP_M_CLL);
+    assert_int_equal(m.runner_up, CORMP_M_KLS);
+    assert_int_equal(m.profile, CORMP_PROFILE_AGGRESSIVE);
+    assert_int_equal(m.stale_mask, 0x08);
+    assert_int_equal(m.engaged, 1);
+    assert_int_equal(m.compute_us, 123);
+    assert_int_equal(m.input_age_us[5], 50);
+    assert_int_equal(m.eval[CORMP_M_CLR].reject, CORMP_REJ_NO_LANE);
+    assert_int_equal(m.eval[CORMP_M_CLL].feasible, 1);
+    assert_true(m.eval[CORMP_M_CLL].mu[CORMP_R_SAFETY] == 0.75);
+    assert_true(m.eval[CORMP_M_CLL].ctrl_y_m[3] == 3.5);
+    assert_true(m.margin == 0.125);
+    /* the next one counts on; a buffer too small is refused */
+    assert_true(cormp_adapter_encode_maneuver(&ad, &out, &meta, buf, CORMP_MANEUVER_MAX_BYTES) > 0);
+    assert_int_equal(cormp_maneuver_msg_t_decode(buf, 0, n, &m), n);
+    assert_int_equal(m.seq, 2);
+    assert_int_equal(cormp_adapter_encode_maneuver(&ad, &out, &meta, buf, n - 1), CORMP_ERR_CAPACITY);
+    assert_int_equal(cormp_adapter_encode_maneuver(&ad, NULL, &meta, buf, n), CORMP_ERR_NULL);
+}
+
+static void test_encode_status_counters(void **state)
+{
+    static cormp_status_msg_t m;
+    cormp_status_info_t info;
+    int n;
+    (void)state;
+    send_valid_scene(T0, 1);
+    testmsg_objects(&objs, T0 + 1, 2, 70);
+    assert_int_equal(send_objs(T0 + 1), CORMP_ERR_CAPACITY);
+    testmsg_objects(&objs, T0 + 2, 3, 1);
+    objs.obj[0].cls = 9;
+    assert_int_equal(send_objs(T0 + 2), CORMP_ERR_ENUM);
+    memset(&info, 0, sizeof info);
+    info.now_us = T0 + 3;
+    info.health = 1;
+    info.cycles = 10;
+    info.fallbacks = 2;
+    info.overruns = 1;
+    info.cycle_us_min = 5;
+    info.cycle_us_median = 7;
+    info.cycle_us_max = 50;
+    n = cormp_adapter_encode_status(&ad, &info, buf, CORMP_STATUS_MAX_BYTES);
+    assert_true(n > 0);
+    assert_int_equal(cormp_status_msg_t_decode(buf, 0, n, &m), n);
+    assert_int_equal(m.seq, 1);
+    assert_int_equal(m.health, 1);
+    assert_int_equal(m.cycles, 10);
+    assert_int_equal(m.fallbacks, 2);
+    assert_int_equal(m.overruns, 1);
+    assert_int_equal(m.received[CORMP_CH_OBJECTS], 3);
+    assert_int_equal(m.rejected[CORMP_CH_OBJECTS], 2);
+    assert_int_equal(m.rejected_by_reason[CORMP_CH_OBJECTS][CORMP_RX_COUNT], 1);
+    assert_int_equal(m.rejected_by_reason[CORMP_CH_OBJECTS][CORMP_RX_ENUM], 1);
+    assert_int_equal(m.received[CORMP_CH_EGO], 1);
+    assert_int_equal(m.rejected[CORMP_CH_EGO], 0);
+    assert_int_equal(m.cycle_us_max, 50);
+}
+
+#define T(f) cmocka_unit_test_setup(f, setup)
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        T(test_defaults_and_names),
+        T(test_config_validation),
+        T(test_valid_scene_builds_world),
+        T(test_missing_and_stale),
+        T(test_stale_optional_signals_left_out),
+        T(test_decode_truncated),
+        T(test_wrong_type_is_fingerprint),
+        T(test_trailing_bytes_is_size),
+        T(test_counts_over_capacity),
+        T(test_not_finite),
+        T(test_enums_out_of_range),
+        T(test_values_out_of_range),
+        T(test_utime_must_increase),
+        T(test_seq_must_increase_and_may_restart_after_stale),
+        T(test_future_utime),
+        T(test_duplicate_ids),
+        T(test_no_ego_lane),
+        T(test_unknown_channel),
+        T(test_rejected_message_keeps_latest_but_blocks_planning),
+        T(test_command_taken_once_newest_wins),
+        T(test_encode_maneuver_round_trip),
+        T(test_encode_status_counters),
+    };
+    return cmocka_run_group_tests_name("lcm_adapter", tests, NULL, NULL);
+}
