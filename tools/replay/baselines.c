@@ -1,0 +1,387 @@
+/*
+ * Baseline planners: MOBIL + IDM, a CommonRoad SM1-style cost and a plain
+ * utility planner. Formulas and parameters are documented in baselines.h.
+ */
+#include "baselines.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#include "driver.h"
+
+#define PATH_SAMPLES 32 /* Bezier samples for the arc-length table */
+#define TIME_SAMPLES 40 /* time steps over the horizon */
+#define TIE_EPS 1e-9
+
+void cormp_baseline_params_default(cormp_baseline_params_t *p)
+{
+    p->idm_a_mps2 = 1.0;
+    p->idm_b_mps2 = 1.5;
+    p->idm_T_s = 1.5;
+    p->idm_s0_m = 2.0;
+    p->idm_delta = 4.0;
+    p->mobil_p = 0.25;
+    p->mobil_a_th_mps2 = 0.2;
+    p->mobil_b_safe_mps2 = 4.0;
+    p->sm1_w_a = 50.0;
+    p->sm1_w_sa = 50.0;
+    p->sm1_w_sr = 50.0;
+    p->sm1_w_l = 1.0;
+    p->sm1_w_v = 20.0;
+    p->sm1_w_o = 50.0;
+    p->wheelbase_m = 2.7;
+    p->u_w_safety = 0.4;
+    p->u_w_time = 0.3;
+    p->u_w_comfort = 0.2;
+    p->u_w_apriori = 0.1;
+    p->u_ttc_ref_s = 6.0;
+}
+
+const char *cormp_baseline_str(int b)
+{
+    static const char *const names[CORMP_N_BASELINES] = {"mobil", "sm1", "utility"};
+    return b >= 0 && b < CORMP_N_BASELINES ? names[b] : "unknown";
+}
+
+static double clampd(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, int has_lead, double v_lead,
+                       double s)
+{
+    double vv = v > 0.0 ? v : 0.0;
+    double free_term = v0 > 0.1 ? pow(vv / v0, p->idm_delta) : 1.0;
+    double inter = 0.0;
+    if (has_lead) {
+        double dv = vv - v_lead;
+        double s_star = p->idm_s0_m + vv * p->idm_T_s + vv * dv / (2.0 * sqrt(p->idm_a_mps2 * p->idm_b_mps2));
+        if (s_star < p->idm_s0_m) {
+            s_star = p->idm_s0_m;
+        }
+        double ss = s > 0.1 ? s : 0.1;
+        inter = (s_star / ss) * (s_star / ss);
+    }
+    return p->idm_a_mps2 * (1.0 - free_term - inter);
+}
+
+static const cormp_lane_t *lane_at(const cormp_world_t *w, int rel)
+{
+    uint16_t n = w->n_lane <= CORMP_MAX_LANES ? w->n_lane : CORMP_MAX_LANES;
+    for (uint16_t i = 0; i < n; i++) {
+        if (w->lane[i].rel_index == rel) {
+            return &w->lane[i];
+        }
+    }
+    return NULL;
+}
+
+static double lane_y(const cormp_lane_t *l, double x)
+{
+    return l->c[0] + x * (l->c[1] + x * (l->c[2] + x * l->c[3]));
+}
+
+static double lane_heading(const cormp_lane_t *l, double x)
+{
+    return atan(l->c[1] + x * (2.0 * l->c[2] + x * 3.0 * l->c[3]));
+}
+
+/* Nearest vehicle ahead of and behind the ego in one lane (ego frame). */
+typedef struct {
+    int has_lead, has_follow;
+    double lead_rear_x, lead_v;     /* x of the leader's rear bumper */
+    double follow_front_x, follow_v; /* x of the follower's front bumper */
+} lane_nb_t;
+
+static void neighbours(const cormp_world_t *w, const cormp_params_t *cp, const cormp_lane_t *l, lane_nb_t *nb)
+{
+    nb->has_lead = 0;
+    nb->has_follow = 0;
+    nb->lead_rear_x = 0.0;
+    nb->lead_v = 0.0;
+    nb->follow_front_x = 0.0;
+    nb->follow_v = 0.0;
+    uint16_t n = w->n_obj <= CORMP_MAX_OBJECTS ? w->n_obj : CORMP_MAX_OBJECTS;
+    for (uint16_t i = 0; i < n; i++) {
+        const cormp_object_t *o = &w->obj[i];
+        if (o->exist_prob < cp->min_exist_prob) {
+            continue;
+        }
+        if (fabs(o->y_m - lane_y(l, o->x_m)) > 0.5 * l->width_m) {
+            continue;
+        }
+        if (o->x_m >= 0.0) {
+            double rear = o->x_m - 0.5 * o->length_m;
+            if (!nb->has_lead || rear < nb->lead_rear_x) {
+                nb->has_lead = 1;
+                nb->lead_rear_x = rear;
+                nb->lead_v = o->vx_mps;
+            }
+        } else {
+            double front = o->x_m + 0.5 * o->length_m;
+            if (!nb->has_follow || front > nb->follow_front_x) {
+                nb->has_follow = 1;
+                nb->follow_front_x = front;
+                nb->follow_v = o->vx_mps;
+            }
+        }
+    }
+}
+
+/* MOBIL incentive of changing from lane 0 to lane rel; returns 0 and sets
+ * *incentive if the change is safe, -1 if it is not (or the lane is missing). */
+static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
+                           int rel, double *incentive, double *a_new)
+{
+    const cormp_lane_t *l0 = lane_at(w, 0);
+    const cormp_lane_t *lt = lane_at(w, rel);
+    if (l0 == NULL || lt == NULL) {
+        return -1;
+    }
+    lane_nb_t n0, nt;
+    neighbours(w, cp, l0, &n0);
+    neighbours(w, cp, lt, &nt);
+    double v = w->ego.speed_mps;
+    double half = 0.5 * w->ego.length_m;
+    double a_c = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0.has_lead, n0.lead_v, n0.lead_rear_x - half);
+    double at_c = cormp_idm_accel(bp, v, lt->speed_limit_mps, nt.has_lead, nt.lead_v, nt.lead_rear_x - half);
+    /* Physical room in the target lane. */
+    if ((nt.has_lead && nt.lead_rear_x - half <= 0.0) || (nt.has_follow && -half - nt.follow_front_x <= 0.0)) {
+        return -1;
+    }
+    double d_n = 0.0, d_o = 0.0;
+    if (nt.has_follow) {
+        double vn = nt.follow_v;
+        double a_n = cormp_idm_accel(bp, vn, lt->speed_limit_mps, nt.has_lead, nt.lead_v,
+                                     nt.lead_rear_x - nt.follow_front_x);
+        double at_n = cormp_idm_accel(bp, vn, lt->speed_limit_mps, 1, v, -half - nt.follow_front_x);
+        if (at_n < -bp->mobil_b_safe_mps2) {
+            return -1;
+        }
+        d_n = at_n - a_n;
+    }
+    if (n0.has_follow) {
+        double vo = n0.follow_v;
+        double a_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, 1, v, -half - n0.follow_front_x);
+        double at_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, n0.has_lead, n0.lead_v,
+                                      n0.lead_rear_x - n0.follow_front_x);
+        d_o = at_o - a_o;
+    }
+    *incentive = at_c - a_c + bp->mobil_p * (d_n + d_o);
+    *a_new = at_c;
+    return 0;
+}
+
+static void fallback_decision(const cormp_output_t *out, cormp_baseline_decision_t *d)
+{
+    d->lat = CORMP_LAT_NLC;
+    d->maneuver = -1;
+    d->target_speed_mps = out->target_speed_mps;
+    d->accel_mps2 = out->accel_cmd_mps2;
+    d->score = 0.0;
+}
+
+static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
+                      const cormp_output_t *out, cormp_baseline_decision_t *d)
+{
+    const cormp_lane_t *l0 = lane_at(w, 0);
+    if (l0 == NULL) {
+        fallback_decision(out, d);
+        return;
+    }
+    double v = w->ego.speed_mps;
+    lane_nb_t n0;
+    neighbours(w, cp, l0, &n0);
+    double a_keep = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0.has_lead, n0.lead_v,
+                                    n0.lead_rear_x - 0.5 * w->ego.length_m);
+    double best = bp->mobil_a_th_mps2;
+    int best_m = -1;
+    double a_cmd = a_keep;
+    double v0 = l0->speed_limit_mps;
+    static const int cand[2] = {CORMP_M_CLL, CORMP_M_CLR};
+    for (int k = 0; k < 2; k++) {
+        int m = cand[k];
+        if (!out->eval[m].feasible) {
+            continue;
+        }
+        double inc = 0.0, a_new = 0.0;
+        int rel = m == CORMP_M_CLL ? 1 : -1;
+        if (mobil_incentive(bp, cp, w, rel, &inc, &a_new) < 0) {
+            continue;
+        }
+        if (inc > best + TIE_EPS) {
+            best = inc;
+            best_m = m;
+            a_cmd = a_new;
+            v0 = lane_at(w, rel)->speed_limit_mps;
+        }
+    }
+    d->lat = best_m == CORMP_M_CLL ? CORMP_LAT_CLL : (best_m == CORMP_M_CLR ? CORMP_LAT_CLR : CORMP_LAT_NLC);
+    d->maneuver = (int8_t)(best_m >= 0 ? best_m : CORMP_M_KLS);
+    d->score = best_m >= 0 ? best : 0.0;
+    d->accel_mps2 = clampd(a_cmd, cp->a_min_mps2, cp->a_max_mps2);
+    double vmax = v > v0 ? v : v0;
+    d->target_speed_mps = clampd(v + d->accel_mps2 * cp->horizon_s, 0.0, vmax);
+}
+
+/* Point, first and second derivative of a cubic Bezier at u. */
+static void bezier(const double *px, const double *py, double u, double *x, double *y, double *dx, double *dy,
+                   double *ddx, double *ddy)
+{
+    double s = 1.0 - u;
+    *x = s * s * s * px[0] + 3.0 * s * s * u * px[1] + 3.0 * s * u * u * px[2] + u * u * u * px[3];
+    *y = s * s * s * py[0] + 3.0 * s * s * u * py[1] + 3.0 * s * u * u * py[2] + u * u * u * py[3];
+    *dx = 3.0 * (s * s * (px[1] - px[0]) + 2.0 * s * u * (px[2] - px[1]) + u * u * (px[3] - px[2]));
+    *dy = 3.0 * (s * s * (py[1] - py[0]) + 2.0 * s * u * (py[2] - py[1]) + u * u * (py[3] - py[2]));
+    *ddx = 6.0 * (s * (px[2] - 2.0 * px[1] + px[0]) + u * (px[3] - 2.0 * px[2] + px[1]));
+    *ddy = 6.0 * (s * (py[2] - 2.0 * py[1] + py[0]) + u * (py[3] - 2.0 * py[2] + py[1]));
+}
+
+typedef struct {
+    double j_a, j_sa, j_sr, j_l, j_v, j_o;
+    double a_lat_max;
+} traj_terms_t;
+
+/* Integrate the SM1 terms along one maneuver's path and speed profile. */
+static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
+                       const cormp_eval_t *e, traj_terms_t *t)
+{
+    double u_tab[PATH_SAMPLES + 1], s_tab[PATH_SAMPLES + 1];
+    double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
+    for (int k = 0; k <= PATH_SAMPLES; k++) {
+        double u = (double)k / PATH_SAMPLES;
+        bezier(e->ctrl_x_m, e->ctrl_y_m, u, &x, &y, &dx, &dy, &ddx, &ddy);
+        u_tab[k] = u;
+        s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + hypot(x - px, y - py);
+        px = x;
+        py = y;
+    }
+    double path_len = s_tab[PATH_SAMPLES];
+    const cormp_lane_t *lt = lane_at(w, e->target_lane_rel);
+    if (lt == NULL) {
+        lt = lane_at(w, 0);
+    }
+    double vlim = lt != NULL ? lt->speed_limit_mps : 0.0;
+    double v0 = w->ego.speed_mps;
+    double vt = e->target_speed_mps;
+    double vlo = v0 < vt ? v0 : vt, vhi = v0 < vt ? vt : v0;
+    double dt = cp->horizon_s / TIME_SAMPLES;
+    double s = 0.0, delta_prev = 0.0;
+    int seg = 0;
+    t->j_a = t->j_sa = t->j_sr = t->j_l = t->j_v = t->j_o = 0.0;
+    t->a_lat_max = 0.0;
+    for (int k = 0; k <= TIME_SAMPLES; k++) {
+        double tt = k * dt;
+        double v = v0 + e->accel_mps2 * tt;
+        double a = e->accel_mps2;
+        if (v <= vlo || v >= vhi) {
+            v = clampd(v, vlo, vhi);
+            a = tt > 0.0 ? 0.0 : a;
+        }
+        if (v < 0.0) {
+            v = 0.0;
+        }
+        double kappa = 0.0, heading = 0.0, xx = s;
+        if (path_len > 1e-6) {
+            while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
+                seg++;
+            }
+            double u = 1.0;
+            if (s < path_len) {
+                double ds = s_tab[seg + 1] - s_tab[seg];
+                double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
+                u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
+            }
+            bezier(e->ctrl_x_m, e->ctrl_y_m, u, &x, &y, &dx, &dy, &ddx, &ddy);
+            double sp2 = dx * dx + dy * dy;
+            if (sp2 > 1e-12) {
+                kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
+                heading = atan2(dy, dx);
+            }
+            xx = x + (s > path_len ? s - path_len : 0.0);
+        }
+        double delta = atan(bp->wheelbase_m * kappa);
+        double lane_h = lt != NULL ? lane_heading(lt, xx) : 0.0;
+        double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
+        t->j_a += a * a * w_int;
+        t->j_sa += delta * delta * w_int;
+        if (k > 0) {
+            double rate = (delta - delta_prev) / dt;
+            t->j_sr += rate * rate * dt;
+        }
+        t->j_v += (v - vlim) * (v - vlim) * w_int;
+        t->j_o += (heading - lane_h) * (heading - lane_h) * w_int;
+        double alat = fabs(v * v * kappa);
+        if (alat > t->a_lat_max) {
+            t->a_lat_max = alat;
+        }
+        delta_prev = delta;
+        s += v * dt;
+    }
+    t->j_l = e->end_s_m > 0.0 ? e->end_s_m : s;
+}
+
+/* The order in which ties are broken: no lateral move first. */
+static const int tie_order[CORMP_N_MANEUVERS] = {CORMP_M_KLS, CORMP_M_KLA, CORMP_M_KLD,
+                                                 CORMP_M_CLL, CORMP_M_CLR, CORMP_M_STOP};
+
+static void set_choice(const cormp_output_t *out, int m, double score, cormp_baseline_decision_t *d)
+{
+    if (m < 0) {
+        fallback_decision(out, d);
+        return;
+    }
+    d->maneuver = (int8_t)m;
+    d->lat = m == CORMP_M_CLL ? CORMP_LAT_CLL : (m == CORMP_M_CLR ? CORMP_LAT_CLR : CORMP_LAT_NLC);
+    d->target_speed_mps = out->eval[m].target_speed_mps;
+    d->accel_mps2 = out->eval[m].accel_mps2;
+    d->score = score;
+}
+
+void cormp_baselines_run(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
+                         const cormp_output_t *out, int valid, cormp_baseline_decision_t dec[CORMP_N_BASELINES])
+{
+    if (!valid || out->fallback != CORMP_FB_NONE) {
+        for (int b = 0; b < CORMP_N_BASELINES; b++) {
+            fallback_decision(out, &dec[b]);
+        }
+        return;
+    }
+    run_mobil(bp, cp, w, out, &dec[CORMP_BL_MOBIL]);
+
+    int best_sm1 = -1, best_u = -1;
+    double best_cost = 0.0, best_util = 0.0;
+    double v = w->ego.speed_mps;
+    for (int k = 0; k < CORMP_N_MANEUVERS; k++) {
+        int m = tie_order[k];
+        const cormp_eval_t *e = &out->eval[m];
+        if (!e->feasible) {
+            continue;
+        }
+        traj_terms_t t;
+        traj_terms(bp, cp, w, e, &t);
+        double cost = bp->sm1_w_a * t.j_a + bp->sm1_w_sa * t.j_sa + bp->sm1_w_sr * t.j_sr + bp->sm1_w_l * t.j_l +
+                      bp->sm1_w_v * t.j_v + bp->sm1_w_o * t.j_o;
+        if (best_sm1 < 0 || cost < best_cost - TIE_EPS) {
+            best_sm1 = m;
+            best_cost = cost;
+        }
+        const cormp_lane_t *lt = lane_at(w, e->target_lane_rel);
+        double vlim = lt != NULL ? lt->speed_limit_mps : (lane_at(w, 0) ? lane_at(w, 0)->speed_limit_mps : 1.0);
+        double gap_ref = bp->idm_s0_m + v * bp->idm_T_s;
+        double safety = clampd(e->ttc_min_s / bp->u_ttc_ref_s, 0.0, 1.0) * clampd(e->min_gap_m / gap_ref, 0.0, 1.0);
+        double time_u = vlim > 0.0 ? clampd(t.j_l / (vlim * cp->horizon_s), 0.0, 1.0) : 0.0;
+        double comfort = 1.0 - 0.5 * clampd(fabs(e->accel_mps2) / 3.5, 0.0, 1.0) -
+                         0.5 * clampd(t.a_lat_max / 2.0, 0.0, 1.0);
+        double apri = 1.0 - clampd(fabs((double)(e->target_lane_rel - out->ap_lane_rel)) / 2.0, 0.0, 1.0);
+        double util = bp->u_w_safety * safety + bp->u_w_time * time_u + bp->u_w_comfort * comfort +
+                      bp->u_w_apriori * apri;
+        if (best_u < 0 || util > best_util + TIE_EPS) {
+            best_u = m;
+            best_util = util;
+        }
+    }
+    set_choice(out, best_sm1, best_cost, &dec[CORMP_BL_SM1]);
+    set_choice(out, best_u, best_util, &dec[CORMP_BL_UTILITY]);
+}
