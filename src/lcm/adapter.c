@@ -947,3 +947,86 @@ int cormp_adapter_encode_status(cormp_adapter_t *ad, const cormp_status_info_t *
     }
     return cormp_status_msg_t_encode(buf, 0, cap, m);
 }
+
+static cormp_status_t decode_checked(int len, int n_decoded)
+{
+    if (n_decoded < 0) {
+        return CORMP_ERR_DECODE;
+    }
+    return n_decoded == len ? CORMP_OK : CORMP_ERR_DECODE;
+}
+
+cormp_status_t cormp_adapter_decode_maneuver(const void *data, int len, cormp_maneuver_msg_t *msg)
+{
+    if (data == NULL || msg == NULL) {
+        return CORMP_ERR_NULL;
+    }
+    if (len < 8 || len > CORMP_MSG_MAX_BYTES || be64((const uint8_t *)data) != __cormp_maneuver_msg_t_get_hash()) {
+        return CORMP_ERR_DECODE;
+    }
+    return decode_checked(len, cormp_maneuver_msg_t_decode(data, 0, len, msg));
+}
+
+cormp_status_t cormp_adapter_decode_status(const void *data, int len, cormp_status_msg_t *msg)
+{
+    if (data == NULL || msg == NULL) {
+        return CORMP_ERR_NULL;
+    }
+    if (len < 8 || len > CORMP_MSG_MAX_BYTES || be64((const uint8_t *)data) != __cormp_status_msg_t_get_hash()) {
+        return CORMP_ERR_DECODE;
+    }
+    return decode_checked(len, cormp_status_msg_t_decode(data, 0, len, msg));
+}
+
+static uint8_t u8(int v)
+{
+    return (uint8_t)(v < 0 ? 0 : (v > 255 ? 255 : v));
+}
+
+void cormp_adapter_maneuver_to_output(const cormp_maneuver_msg_t *m, cormp_output_t *out)
+{
+    int i, k;
+    if (m == NULL || out == NULL) {
+        return;
+    }
+    memset(out, 0, sizeof *out);
+    out->cycle = m->cycle < 0 ? 0 : (uint64_t)m->cycle;
+    out->now_us = m->utime;
+    out->world_utime_us = m->world_utime;
+    out->status = m->status;
+    out->maneuver = u8(m->maneuver);
+    out->fallback = u8(m->fallback);
+    out->lat_mode = u8(m->lat_mode);
+    out->target_lane_rel = m->target_lane_rel;
+    out->target_lane_id = m->target_lane_id;
+    out->target_speed_mps = m->target_speed_mps;
+    out->accel_cmd_mps2 = m->accel_cmd_mps2;
+    out->margin = m->margin;
+    out->runner_up = m->runner_up;
+    out->ap_lane_rel = m->ap_lane_rel;
+    out->profile = u8(m->profile);
+    for (i = 0; i < CORMP_N_RESOURCES; i++) {
+        out->weights[i] = m->weights[i];
+    }
+    out->n_interacting = m->n_interacting < 0 ? 0 : (uint16_t)m->n_interacting;
+    for (i = 0; i < CORMP_N_MANEUVERS; i++) {
+        const cormp_maneuver_eval_msg_t *e = &m->eval[i];
+        cormp_eval_t *d = &out->eval[i];
+        d->feasible = u8(e->feasible);
+        d->reject = u8(e->reject);
+        for (k = 0; k < CORMP_N_RESOURCES; k++) {
+            d->mu[k] = e->mu[k];
+            d->state[k] = u8(e->state[k]);
+        }
+        d->value = e->value;
+        d->ttc_min_s = e->ttc_min_s;
+        d->min_gap_m = e->min_gap_m;
+        d->target_speed_mps = e->target_speed_mps;
+        d->accel_mps2 = e->accel_mps2;
+        d->target_lane_rel = e->target_lane_rel;
+        for (k = 0; k < CORMP_BEZIER_POINTS; k++) {
+            d->ctrl_x_m[k] = e->ctrl_x_m[k];
+            d->ctrl_y_m[k] = e->ctrl_y_m[k];
+        }
+    }
+}

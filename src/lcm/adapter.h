@@ -243,6 +243,17 @@ int cormp_adapter_encode_maneuver(cormp_adapter_t *ad, const cormp_output_t *out
  * counters. Same return convention as cormp_adapter_encode_maneuver. */
 int cormp_adapter_encode_status(cormp_adapter_t *ad, const cormp_status_info_t *info, void *buf, int cap);
 
+/* Decode a MANEUVER / STATUS message (fingerprint and exact size checked)
+ * into *msg, for tools that read the outputs (cormp-echo, the log player).
+ * Returns CORMP_OK or CORMP_ERR_DECODE / CORMP_ERR_NULL. */
+CORMP_CHECK cormp_status_t cormp_adapter_decode_maneuver(const void *data, int len, cormp_maneuver_msg_t *msg);
+CORMP_CHECK cormp_status_t cormp_adapter_decode_status(const void *data, int len, cormp_status_msg_t *msg);
+
+/* The planner output a MANEUVER message carries (the inverse of
+ * cormp_adapter_encode_maneuver for the fields of cormp_output_t; end_s_m
+ * is not in the message and is 0), e.g. for cormp_explain(). */
+void cormp_adapter_maneuver_to_output(const cormp_maneuver_msg_t *msg, cormp_output_t *out);
+
 /* Counters: messages received on ch (all, valid or not), and rejected for
  * reason (reason < 0: all reasons). 0 for an index out of range. */
 uint64_t cormp_adapter_received(const cormp_adapter_t *ad, int ch);
