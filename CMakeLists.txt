@@ -14,6 +14,7 @@ find_package(PkgConfig REQUIRED)
 option(CORMP_BUILD_TESTS "Build the CMocka tests" ON)
 option(CORMP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORMP_COVERAGE "Build with gcov instrumentation for coverage reports" OFF)
+option(CORMP_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
 option(CORMP_HARDEN "Stack protector, _FORTIFY_SOURCE, PIE, full RELRO" ON)
 
 if(CORMP_HARDEN)
@@ -46,6 +47,10 @@ foreach(dir lcmtypes src/lcm src/daemon tools/replay tools/echo tools/sim bench)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+if(CORMP_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
 
 if(CORMP_BUILD_TESTS)
   enable_testing()
