@@ -102,8 +102,59 @@ typedef struct {
     cormp_eval_t eval[CORMP_N_MANEUVERS];
 } cormp_output_t;
 
+/* Samples of one predicted trajectory: horizon_s / dt_s + 1 must not exceed
+ * this (cormp_params_validate checks it), e.g. 4 s at 0.05 s or 8 s at 0.1 s. */
+#define CORMP_MAX_SAMPLES 81
+
+/* Scratch of one cycle, kept in the context so that cormp_step never uses the
+ * heap and only a little stack. Private: layout may change between versions. */
+typedef struct {
+    uint16_t src;                 /* index into world.obj */
+    uint8_t cls;                  /* cormp_obj_class_t */
+    int8_t lane;                  /* world.lane index at t = 0, -1 if in none */
+    int8_t lane_end;              /* world.lane index at the end of the horizon, -1 if none */
+    uint8_t follower;             /* behind the ego and laterally overlapping it at t = 0 */
+    uint8_t stopped;              /* |v| < 0.5 m/s */
+    double hx, hy;                /* half extents of the axis-aligned box around the footprint */
+    double unc0_m;                /* sigma_k * pos_std_m */
+    double vx, vy;                /* ground velocity in ego axes */
+    double weight;                /* crowdedness weight: class weight * exist_prob */
+    double xmin, xmax, ymin, ymax;/* bounds of the predicted centre over the horizon */
+    double ctrl_x[CORMP_BEZIER_POINTS], ctrl_y[CORMP_BEZIER_POINTS]; /* predicted Bezier */
+    double x[CORMP_MAX_SAMPLES], y[CORMP_MAX_SAMPLES]; /* centre at t = k * dt */
+} cormp_pred_t;
+
+typedef struct {
+    double s[CORMP_MAX_SAMPLES];  /* distance travelled, m (x in the ego frame) */
+    double v[CORMP_MAX_SAMPLES];  /* speed, m/s */
+    double a[CORMP_MAX_SAMPLES];  /* acceleration applied on [k, k+1], m/s^2 */
+    double y[CORMP_MAX_SAMPLES];  /* lateral position of the ego centre, m */
+    int8_t lane[CORMP_MAX_SAMPLES]; /* world.lane index the ego centre is in, -1 if none */
+    double lc_dist_m;             /* D: distance of the lateral transition */
+    double a_lat_peak_mps2;
+    double a_lon_peak_mps2;
+    double mu_safety;             /* safety resource, computed with the collision/TTC pass */
+    double slope_max;             /* steepest |dy/dx| of the lateral transition */
+    int8_t target_lane;           /* world.lane index the maneuver drives to */
+    uint8_t dyn_fail;             /* the profile could not meet its goal within the hard bounds */
+} cormp_traj_t;
+
+typedef struct {
+    uint16_t n_samples;           /* samples per trajectory (horizon / dt + 1) */
+    int8_t lane_of_rel[2 * CORMP_MAX_LANES + 1]; /* world.lane index of rel -8..+8, -1 none */
+    int8_t ego_lane;              /* world.lane index of rel 0 */
+    int8_t ap_lane;               /* world.lane index of the a-priori lane */
+    uint8_t blocked[CORMP_MAX_LANES]; /* a stopped object ahead in that lane */
+    uint8_t cw_occupied[CORMP_MAX_CROSSWALKS];
+    uint16_t n_pred;
+    cormp_pred_t pred[CORMP_MAX_OBJECTS];
+    cormp_traj_t traj[CORMP_N_MANEUVERS];
+} cormp_scene_t;
+
 /* Planner context: all state that persists across cycles. Owned by the
- * caller; treat the fields as private (read-only for diagnostics). */
+ * caller; treat the fields as private (read-only for diagnostics). It is
+ * about 100 KB because of the scratch: make it static, not a stack local
+ * of a small thread. */
 typedef struct {
     cormp_params_t params;
     double weights[CORMP_N_RESOURCES];
@@ -117,6 +168,10 @@ typedef struct {
     int64_t lc_start_us;
     int64_t last_lateral_us;      /* time of the last lateral decision (start or end of a change) */
     uint8_t has_lateral;
+    uint8_t lc_crossed;           /* the ego is in the committed target lane */
+    uint8_t pending_params;       /* set_params waiting for the next cycle */
+    cormp_params_t next_params;   /* applied at the start of the next step */
+    cormp_scene_t scene;          /* scratch of the last cycle (private) */
 } cormp_ctx_t;
 
 /* Initialise ctx with params (copied). Validates params first: on error ctx

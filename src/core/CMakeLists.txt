@@ -1,0 +1,13 @@
+# The planner core: no LCM, no clock, no heap after init.
+add_library(cormp_core STATIC
+  params.c
+  names.c
+  validate.c
+  recognition.c
+  identification.c
+  evaluation.c
+  decision.c
+  step.c)
+target_include_directories(cormp_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(cormp_core PUBLIC m PRIVATE cormp_warnings)
+set_target_properties(cormp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

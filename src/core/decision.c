@@ -1,0 +1,123 @@
+/*
+ * Phase 4, decision (paper, eq. argmax): a* = argmax V over the feasible
+ * maneuvers, with
+ *   - a deterministic tie-break: profits within tie_eps are ties, resolved by
+ *     the preference order KLS, KLA, KLD, CLR, CLL, STOP (least change first;
+ *     right before left for the keep-right rule; STOP last);
+ *   - hysteresis: a lane change starts only if it beats the best non-lateral
+ *     maneuver by `hysteresis`;
+ *   - lateral commitment across cycles, keyed by lane ids (relative indices
+ *     shift when the ego crosses the line): once a change starts, the other
+ *     lateral option is rejected COMMITTED and the change is held while it is
+ *     feasible, until the ego is in the target lane within CORMP_CENTRE_TOL_M of
+ *     its centre. If it becomes infeasible before the ego crosses, the planner
+ *     aborts to the origin lane (the best feasible keep-lane maneuver, lat_mode
+ *     ABORTING) and, when nothing is feasible, falls back. The dwell timer
+ *     (lc_dwell_s) starts when a change completes or aborts;
+ *   - the emergency fallback when nothing is feasible: STOP with a_min braking,
+ *     fallback = CORMP_FB_NONE_FEASIBLE.
+ */
+#include <string.h>
+
+#include "internal.h"
+
+const uint8_t cormp_tie_order[CORMP_N_MANEUVERS] = {CORMP_M_KLS, CORMP_M_KLA, CORMP_M_KLD,
+                                                    CORMP_M_CLR, CORMP_M_CLL, CORMP_M_STOP};
+
+static int is_lateral(int m)
+{
+    return m == CORMP_M_CLL || m == CORMP_M_CLR;
+}
+
+/* Best feasible maneuver among those allowed by mask bit m; -1 if none. */
+static int best_of(const cormp_output_t *out, double eps, unsigned mask)
+{
+    int i, best = -1;
+    for (i = 0; i < CORMP_N_MANEUVERS; i++) {
+        int m = cormp_tie_order[i];
+        if (!(mask & (1u << m)) || !out->eval[m].feasible) {
+            continue;
+        }
+        if (best < 0 || out->eval[m].value > out->eval[best].value + eps) {
+            best = m;
+        }
+    }
+    return best;
+}
+
+#define ALL_M 0x3Fu
+#define KEEP_M ((1u << CORMP_M_KLA) | (1u << CORMP_M_KLS) | (1u << CORMP_M_KLD) | (1u << CORMP_M_STOP))
+
+void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, cormp_output_t *out)
+{
+    const cormp_params_t *p = &ctx->params;
+    const cormp_scene_t *sc = &ctx->scene;
+    int chosen = -1, runner;
+    int in_change = ctx->lat_mode == CORMP_LAT_CHANGING && !ctx->lc_crossed;
+
+    if (in_change) {
+        int mc = -1, i;
+        for (i = 0; i < (int)w->n_lane; i++) {
+            if (w->lane[i].id == ctx->lc_target_lane_id) {
+                mc = w->lane[i].rel_index == 1 ? CORMP_M_CLL : (w->lane[i].rel_index == -1 ? CORMP_M_CLR : -1);
+            }
+        }
+        if (mc >= 0 && out->eval[mc].feasible) {
+            chosen = mc; /* held */
+        } else {
+            chosen = best_of(out, p->tie_eps, KEEP_M);
+            if (chosen >= 0) {
+                ctx->lat_mode = CORMP_LAT_ABORTING; /* back to the origin lane */
+                ctx->last_lateral_us = now_us;
+                ctx->has_lateral = 1;
+            }
+        }
+    } else if (ctx->lat_mode != CORMP_LAT_KEEP) {
+        chosen = best_of(out, p->tie_eps, KEEP_M); /* centring in the target, or aborting */
+    } else {
+        int best = best_of(out, p->tie_eps, ALL_M);
+        int keep = best_of(out, p->tie_eps, KEEP_M);
+        chosen = best;
+        if (best >= 0 && is_lateral(best) && keep >= 0 &&
+            out->eval[best].value < out->eval[keep].value + p->hysteresis) {
+            chosen = keep;
+        }
+        if (chosen >= 0 && is_lateral(chosen)) {
+            int t = cormp_lane_of_rel(sc, out->eval[chosen].target_lane_rel);
+            ctx->lat_mode = CORMP_LAT_CHANGING;
+            ctx->lc_target_lane_id = t >= 0 ? w->lane[t].id : -1;
+            ctx->lc_origin_lane_id = w->lane[sc->ego_lane].id;
+            ctx->lc_start_us = now_us;
+            ctx->lc_crossed = 0;
+        }
+    }
+
+    if (chosen < 0) {
+        if (in_change) {
+            ctx->lat_mode = CORMP_LAT_ABORTING;
+            ctx->last_lateral_us = now_us;
+            ctx->has_lateral = 1;
+        }
+        cormp_fill_fallback(ctx, CORMP_FB_NONE_FEASIBLE, CORMP_OK, out);
+        out->target_lane_id = w->lane[sc->ego_lane].id;
+        return;
+    }
+
+    /* runner-up: the best feasible other maneuver */
+    runner = best_of(out, p->tie_eps, ALL_M & ~(1u << chosen));
+    out->maneuver = (uint8_t)chosen;
+    out->fallback = CORMP_FB_NONE;
+    out->runner_up = (int8_t)runner;
+    out->margin = runner >= 0 ? out->eval[chosen].value - out->eval[runner].value : 1.0;
+    out->target_lane_rel = out->eval[chosen].target_lane_rel;
+    {
+        int t = cormp_lane_of_rel(sc, out->target_lane_rel);
+        out->target_lane_id = t >= 0 ? w->lane[t].id : -1;
+    }
+    if (ctx->lat_mode == CORMP_LAT_CHANGING) {
+        out->target_lane_id = ctx->lc_target_lane_id;
+    }
+    out->target_speed_mps = out->eval[chosen].target_speed_mps;
+    out->accel_cmd_mps2 = out->eval[chosen].accel_mps2;
+    out->lat_mode = ctx->lat_mode;
+}

@@ -1,0 +1,165 @@
+/*
+ * Phase 3, evaluation (paper, "Methodology", resources and eq. V): six
+ * resources mu_j in [0, 1] for each feasible maneuver, their states, and the
+ * profit V = sum_j w_j mu_j with the ROC weights of the profile.
+ *
+ *  SAFETY      min over samples k and objects of max(mu_lon, mu_lat):
+ *              mu_lon = clamp(gap / d_RSS, 0, 1), gap = bumper-to-bumper distance
+ *              minus (sigma_k pos_std + growth_mps t), d_RSS the RSS minimum safe
+ *              longitudinal distance (rss_* parameters) with the rear vehicle the one
+ *              behind; mu_lat = clamp(lateral clearance shrunk the same way / safe_lat_m).
+ *              Computed with the collision pass in identification.c.
+ *  COMFORT     min(mu_lin(peak |a_lon|; comfort_lon_full, comfort_lon_zero),
+ *                  mu_lin(peak |a_lat|; comfort_lat_full, comfort_lat_zero)),
+ *              mu_lin(x; f, z) = 1 for x <= f, 0 for x >= z, linear between.
+ *  OBJECTIVE   0.5 min(1, s_T / (v_lim T)) + 0.5 min(1, v_sustain / v_lim):
+ *              progress over the horizon (the design's measure) plus the speed the
+ *              reached lane lets the ego keep after it: v_lim, or the speed of the
+ *              nearest object ahead in that lane within crowd_ahead_m of the end
+ *              position. A 4 s horizon alone cannot tell a lane blocked by a stopped
+ *              car 80 m ahead from a free one; the second term can (it is what makes
+ *              passing a static obstacle or a slow lead worth a lane change).
+ *  APRIORI     1 - lateral distance between the centres of L_ap and the reached lane
+ *              / (ap_lanes_zero lane widths), the denominator halved (pull doubled)
+ *              when a valid route needs L_ap within ap_urgent_m.
+ *  ENERGY      dE = 1/2 m (v_b^2 - v_a^2) when the maneuver ends faster than it starts,
+ *              0 when it decelerates (braking energy is not recovered: no credit);
+ *              mu = 1 - dE / (1/2 m v_lim^2). The paper prints 1/2 m (v_b - v_a)^2, which
+ *              is not a kinetic energy change (it charges 10->11 m/s like 0->1 m/s, and
+ *              is the same for speeding up and slowing down); the difference of squares
+ *              is the kinetic energy the drive must supply.
+ *  CROWDEDNESS 1 - min(1, sum of weights of the objects predicted in the reached lane
+ *              within [-crowd_behind_m, +crowd_ahead_m] of the ego's end position /
+ *              crowd_ref); weight = class weight (truck 2, car/static/unknown 1,
+ *              motorbike/bicycle/pedestrian 0.5) * exist_prob.
+ * States: mu >= state_acquired ACQUIRED, >= state_desired DESIRED,
+ * >= state_threatened THREATENED, else LOSS.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+double cormp_mu_linear_down(double x, double full, double zero)
+{
+    if (x <= full) {
+        return 1.0;
+    }
+    if (x >= zero) {
+        return 0.0;
+    }
+    return (zero - x) / (zero - full);
+}
+
+double cormp_mu_comfort(const cormp_params_t *p, double a_lon_peak, double a_lat_peak)
+{
+    return cormp_min(cormp_mu_linear_down(fabs(a_lon_peak), p->comfort_lon_full_mps2, p->comfort_lon_zero_mps2),
+                     cormp_mu_linear_down(fabs(a_lat_peak), p->comfort_lat_full_mps2, p->comfort_lat_zero_mps2));
+}
+
+double cormp_mu_objective(double dist_m, double v_limit, double horizon_s, double v_sustain)
+{
+    double prog = cormp_clamp(dist_m / (v_limit * horizon_s), 0.0, 1.0);
+    double sus = cormp_clamp(v_sustain / v_limit, 0.0, 1.0);
+    return 0.5 * prog + 0.5 * sus;
+}
+
+double cormp_mu_apriori(const cormp_params_t *p, double lateral_dist_m, double lane_width_m, int urgent)
+{
+    double zero = p->ap_lanes_zero * lane_width_m * (urgent ? 0.5 : 1.0);
+    return cormp_clamp(1.0 - fabs(lateral_dist_m) / zero, 0.0, 1.0);
+}
+
+double cormp_mu_energy(const cormp_params_t *p, double v_start, double v_end, double v_limit)
+{
+    double de = v_end > v_start ? 0.5 * p->mass_kg * (v_end * v_end - v_start * v_start) : 0.0;
+    double ref = 0.5 * p->mass_kg * v_limit * v_limit;
+    return cormp_clamp(1.0 - de / ref, 0.0, 1.0);
+}
+
+double cormp_mu_crowd(const cormp_params_t *p, double weighted_count)
+{
+    return 1.0 - cormp_min(1.0, cormp_max(0.0, weighted_count) / p->crowd_ref);
+}
+
+double cormp_mu_safety_pair(const cormp_params_t *p, double gap_lon_m, double d_rss_m, double clear_lat_m)
+{
+    double mu_lat = cormp_clamp(clear_lat_m / p->safe_lat_m, 0.0, 1.0);
+    double mu_lon;
+    if (gap_lon_m <= 0.0) {
+        mu_lon = 0.0;
+    } else if (d_rss_m <= 0.0) {
+        mu_lon = 1.0;
+    } else {
+        mu_lon = cormp_clamp(gap_lon_m / d_rss_m, 0.0, 1.0);
+    }
+    return cormp_max(mu_lon, mu_lat);
+}
+
+uint8_t cormp_state_of(const cormp_params_t *p, double mu)
+{
+    if (mu >= p->state_acquired) {
+        return CORMP_S_ACQUIRED;
+    }
+    if (mu >= p->state_desired) {
+        return CORMP_S_DESIRED;
+    }
+    if (mu >= p->state_threatened) {
+        return CORMP_S_THREATENED;
+    }
+    return CORMP_S_LOSS;
+}
+
+void cormp_evaluate(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, int m,
+                    const double weights[CORMP_N_RESOURCES], cormp_eval_t *ev)
+{
+    const cormp_traj_t *tr = &sc->traj[m];
+    int n = (int)sc->n_samples, i, r;
+    double T = (double)(n - 1) * p->dt_s;
+    const cormp_lane_t *lt, *lap, *l0;
+    double vlim, s_end, v_sus, crowd = 0.0, nearest = 1e30, V = 0.0;
+    int urgent;
+
+    if (!ev->feasible) {
+        for (r = 0; r < CORMP_N_RESOURCES; r++) {
+            ev->mu[r] = 0.0;
+            ev->state[r] = CORMP_S_LOSS;
+        }
+        ev->value = 0.0;
+        return;
+    }
+    lt = &w->lane[tr->target_lane];
+    lap = &w->lane[sc->ap_lane];
+    l0 = &w->lane[sc->ego_lane];
+    vlim = lt->speed_limit_mps;
+    s_end = tr->s[n - 1];
+    v_sus = vlim;
+    for (i = 0; i < (int)sc->n_pred; i++) {
+        const cormp_pred_t *pr = &sc->pred[i];
+        double rel = pr->x[n - 1] - s_end;
+        if (pr->lane_end != tr->target_lane) {
+            continue;
+        }
+        if (rel >= -p->crowd_behind_m && rel <= p->crowd_ahead_m) {
+            crowd += pr->weight;
+        }
+        if (rel > 0.0 && rel <= p->crowd_ahead_m && rel < nearest) {
+            nearest = rel;
+            v_sus = cormp_min(vlim, cormp_max(0.0, pr->vx));
+        }
+    }
+    urgent = w->route.valid && w->route.dist_to_required_m < p->ap_urgent_m;
+
+    ev->mu[CORMP_R_SAFETY] = cormp_clamp(tr->mu_safety, 0.0, 1.0);
+    ev->mu[CORMP_R_COMFORT] = cormp_mu_comfort(p, tr->a_lon_peak_mps2, tr->a_lat_peak_mps2);
+    ev->mu[CORMP_R_OBJECTIVE] = cormp_mu_objective(s_end, vlim, T, v_sus);
+    ev->mu[CORMP_R_APRIORI] =
+        cormp_mu_apriori(p, cormp_lane_y(lap, 0.0) - cormp_lane_y(lt, 0.0), l0->width_m, urgent);
+    ev->mu[CORMP_R_ENERGY] = cormp_mu_energy(p, tr->v[0], tr->v[n - 1], vlim);
+    ev->mu[CORMP_R_CROWDEDNESS] = cormp_mu_crowd(p, crowd);
+    for (r = 0; r < CORMP_N_RESOURCES; r++) {
+        ev->state[r] = cormp_state_of(p, ev->mu[r]);
+        V += weights[r] * ev->mu[r];
+    }
+    ev->value = V;
+}

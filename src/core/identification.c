@@ -1,0 +1,689 @@
+/*
+ * Phase 2, identification (paper, "Methodology"): for each maneuver the
+ * ego's most plausible trajectory over the horizon, then its feasibility.
+ *
+ * Longitudinal profile. Samples every dt over the horizon; the acceleration
+ * a_k held on [t_k, t_k+1] moves from the previous one toward the maneuver's
+ * target acceleration by at most jerk_min_mps3 * dt .. jerk_max_mps3 * dt, so
+ * the jerk bounds hold by construction (a_-1 = ego.accel clamped to
+ * [a_min, a_max]). A speed never goes below 0 (the ego holds at standstill).
+ * Target accelerations (cap = speed limit of the lane the maneuver drives in;
+ * for a lane change the lower of the two lanes' limits):
+ *   KLA  min(accel_mps2, g (cap - v))            g = CORMP_SPEED_GAIN, 1/s
+ *   KLS  0
+ *   KLD  with a slower lead: -b while v > v_lead, b = (v - v_l)^2 / (2 (gap - d_des))
+ *        clamped to [decel_mps2, |a_min|]; then min(0, follow); no slower lead: -decel_mps2
+ *   STOP -b with b = v^2 / (2 d) for the nearest stop point at distance d (red, amber or
+ *        unknown stop line; occupied crosswalk; stopped object in the lane minus
+ *        standstill_gap_m; end of the lane), else stop_decel_mps2; b is raised in at most
+ *        CORMP_STOP_ITER steps when the jerk-limited ramp overshoots, and the maneuver is
+ *        rejected DYNAMICS if it would need more than |a_min|
+ *   CLL/CLR  min(accel, g (cap - v)) when the target lane has no lead within
+ *        crowd_ahead_m, else min(0, g (cap - v))
+ * and for every maneuver min(target, follow), the lead-following law
+ *   d_des = time_gap_s v + standstill_gap_m
+ *   follow = kv (v_l - v) + kg (gap - d_des), and <= -(v - v_l)^2 / (2 (gap - d_des)) when
+ *            v > v_l and gap > d_des            kv = CORMP_FOLLOW_KV, kg = CORMP_FOLLOW_KG
+ * against the nearest object ahead that overlaps the ego's predicted path at
+ * that sample (and, for a lane change, every object in the target lane).
+ * These are the control points "adapting to the lead vehicle, stop line,
+ * crosswalk or obstacle".
+ *
+ * Path. A cubic Bezier in the ego frame with equally spaced x control
+ * points P0 = (0, y0), P1 = (D/3, .), P2 = (2D/3, .), P3 = (D, y_target), so
+ * x(u) = D u and y at distance s is the Bezier's y(u) at u = s / D: the
+ * smoothstep blend beta(u) = 3u^2 - 2u^3 from the current lane centre (plus
+ * the ego's present offset from it, which decays) to the target lane centre:
+ *   y(s) = yc0(s) + (1 - beta) off0 + beta (yct(s) - yc0(s)),   D = distance in lc_duration_s
+ * (keep-lane maneuvers use the same curve with yct = yc0: the offset decays).
+ * Lateral acceleration a_lat = v^2 |y''(s)| (small-slope curvature), which is
+ * 6 dy / T^2 at the ends of a straight-road change plus v^2 times the lane
+ * curvature. A lane change whose slope 1.5 dy / D exceeds CORMP_LC_SLOPE_MAX
+ * is rejected DYNAMICS (a car cannot move sideways at walking pace).
+ *
+ * Feasibility, in the order of cormp_reject_t; the first rule that fails is
+ * recorded and the rest are skipped. See the rule functions below.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+static int is_lateral(int m)
+{
+    return m == CORMP_M_CLL || m == CORMP_M_CLR;
+}
+
+static int crossing_forbidden(uint8_t mark)
+{
+    return mark == CORMP_MARK_SOLID || mark == CORMP_MARK_DOUBLE || mark == CORMP_MARK_ROAD_EDGE;
+}
+
+double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front)
+{
+    double rho = p->rss_response_s;
+    double vr = v_rear + rho * p->rss_accel_max_mps2;
+    double d = v_rear * rho + 0.5 * p->rss_accel_max_mps2 * rho * rho + vr * vr / (2.0 * p->rss_brake_min_mps2) -
+               v_front * v_front / (2.0 * p->rss_brake_max_mps2);
+    return d > 0.0 ? d : 0.0;
+}
+
+static double follow_accel(const cormp_params_t *p, double v, double gap, double vl)
+{
+    double d_des = p->time_gap_s * v + p->standstill_gap_m;
+    double a = CORMP_FOLLOW_KV * (vl - v) + CORMP_FOLLOW_KG * (gap - d_des);
+    if (v > vl && gap > d_des) {
+        double b = (v - vl) * (v - vl) / (2.0 * (gap - d_des));
+        a = cormp_min(a, -b);
+    }
+    return a;
+}
+
+static double beta(double u)
+{
+    return u * u * (3.0 - 2.0 * u);
+}
+
+/* Lateral position and lateral acceleration factor of the path at s. */
+static double path_y(const cormp_lane_t *l0, const cormp_lane_t *lt, double off0, double D, double s)
+{
+    double u = cormp_clamp(s / D, 0.0, 1.0);
+    double b = beta(u);
+    double y0 = cormp_lane_y(l0, s);
+    return y0 + (1.0 - b) * off0 + b * (cormp_lane_y(lt, s) - y0);
+}
+
+static double path_ddy(const cormp_lane_t *l0, const cormp_lane_t *lt, double off0, double D, double s)
+{
+    double u = cormp_clamp(s / D, 0.0, 1.0);
+    double b = beta(u);
+    double bdd = (u < 1.0) ? (6.0 - 12.0 * u) / (D * D) : 0.0;
+    double dlt = cormp_lane_y(lt, s) - cormp_lane_y(l0, s);
+    return (1.0 - b) * cormp_lane_ddy(l0, s) + b * cormp_lane_ddy(lt, s) + (dlt - off0) * bdd;
+}
+
+typedef struct {
+    const cormp_lane_t *l0, *lt;
+    double off0, D;
+} path_t;
+
+static void fill_path(const cormp_world_t *w, const cormp_scene_t *sc, int target, double D, cormp_traj_t *tr,
+                      int n)
+{
+    const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
+    const cormp_lane_t *lt = &w->lane[target];
+    double off0 = -cormp_lane_y(l0, 0.0);
+    int k;
+    for (k = 0; k < n; k++) {
+        tr->y[k] = path_y(l0, lt, off0, D, tr->s[k]);
+    }
+}
+
+/* Objects that may lead the ego on this maneuver: ahead at some sample and
+ * laterally within reach of the path. */
+static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+                           const cormp_traj_t *tr, int n, uint8_t idx[CORMP_MAX_OBJECTS])
+{
+    int i, k, c = 0;
+    double ylo = tr->y[0], yhi = tr->y[0];
+    double hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
+    for (k = 1; k < n; k++) {
+        ylo = cormp_min(ylo, tr->y[k]);
+        yhi = cormp_max(yhi, tr->y[k]);
+    }
+    for (i = 0; i < (int)sc->n_pred; i++) {
+        const cormp_pred_t *pr = &sc->pred[i];
+        if (pr->follower || pr->xmax <= 0.0) {
+            continue;
+        }
+        if (pr->ymax + pr->hy < ylo - hy_e || pr->ymin - pr->hy > yhi + hy_e) {
+            if (!(pr->lane == tr->target_lane || pr->lane_end == tr->target_lane)) {
+                continue;
+            }
+        }
+        idx[c++] = (uint8_t)i;
+    }
+    return c;
+}
+
+/* Nearest lead at sample k: the nearest object ahead that is in the way
+ * where the ego's path meets it (the path's y where the ego's front reaches
+ * the object's rear), or any object in a lane change's target lane. Returns 1
+ * and fills gap and speed. */
+static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, const cormp_traj_t *tr,
+                   const path_t *path, int lateral, const uint8_t *idx, int nc, int k, double s, double *gap,
+                   double *vl)
+{
+    int c, found = 0;
+    double hx_e = 0.5 * w->ego.length_m, hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
+    for (c = 0; c < nc; c++) {
+        const cormp_pred_t *pr = &sc->pred[idx[c]];
+        double dx = pr->x[k] - s;
+        double g;
+        if (dx <= 0.0) {
+            continue;
+        }
+        g = dx - pr->hx - hx_e;
+        if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
+            double y_meet = path_y(path->l0, path->lt, path->off0, path->D, s + cormp_max(g, 0.0));
+            if (fabs(pr->y[k] - y_meet) >= pr->hy + hy_e) {
+                continue;
+            }
+        }
+        if (!found || g < *gap) {
+            *gap = g;
+            *vl = cormp_max(0.0, pr->vx);
+            found = 1;
+        }
+    }
+    return found;
+}
+
+typedef struct {
+    int m;
+    double cap;       /* speed cap of the profile */
+    double b_stop;    /* STOP deceleration (positive) */
+    int kld_follow;   /* KLD has a slower lead */
+    double kld_vl;
+    int target_free;  /* lane change target has no lead */
+} prof_t;
+
+/* Integrate the profile of one maneuver; returns the stopping position of
+ * the centre (s at standstill, or s_N + v_N^2 / 2b for STOP). */
+static double integrate(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, cormp_traj_t *tr,
+                        int n, const prof_t *pf, const path_t *path, const uint8_t *idx, int nc)
+{
+    double dt = p->dt_s, a_prev = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
+    double s = 0.0, v = w->ego.speed_mps, amax_abs = 0.0;
+    int k, lateral = is_lateral(pf->m);
+    for (k = 0; k < n; k++) {
+        double at, a, gap = 0.0, vl = 0.0;
+        tr->s[k] = s;
+        tr->v[k] = v;
+        if (k == n - 1) {
+            tr->a[k] = a_prev;
+            break;
+        }
+        switch (pf->m) {
+        case CORMP_M_KLA:
+            at = cormp_max(cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v)), -p->decel_mps2);
+            break;
+        case CORMP_M_KLS:
+            at = 0.0;
+            break;
+        case CORMP_M_KLD:
+            if (pf->kld_follow) {
+                if (v > pf->kld_vl && lead_at(p, w, sc, tr, path, 0, idx, nc, k, s, &gap, &vl)) {
+                    double dd = gap - (p->time_gap_s * v + p->standstill_gap_m);
+                    double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -p->a_min_mps2;
+                    at = -cormp_clamp(b, p->decel_mps2, -p->a_min_mps2);
+                } else {
+                    at = 0.0;
+                }
+            } else {
+                at = -p->decel_mps2;
+            }
+            break;
+        case CORMP_M_STOP:
+            at = -pf->b_stop;
+            break;
+        default: /* lane changes */
+            at = pf->target_free ? cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v))
+                                 : cormp_min(0.0, CORMP_SPEED_GAIN * (pf->cap - v));
+            at = cormp_max(at, -p->decel_mps2);
+            break;
+        }
+        if (lead_at(p, w, sc, tr, path, lateral, idx, nc, k, s, &gap, &vl)) {
+            at = cormp_min(at, follow_accel(p, v, gap, vl));
+        }
+        at = cormp_clamp(at, p->a_min_mps2, p->a_max_mps2);
+        if (v <= 0.0 && at <= 0.0) {
+            a = 0.0; /* holding at standstill */
+        } else {
+            a = a_prev + cormp_clamp(at - a_prev, p->jerk_min_mps3 * dt, p->jerk_max_mps3 * dt);
+        }
+        if (v + a * dt < 0.0) {
+            double ts = -v / a;
+            s += 0.5 * v * ts;
+            v = 0.0;
+        } else {
+            s += v * dt + 0.5 * a * dt * dt;
+            v += a * dt;
+        }
+        tr->a[k] = a;
+        amax_abs = cormp_max(amax_abs, fabs(a));
+        a_prev = (v <= 0.0 && a < 0.0) ? 0.0 : a;
+    }
+    tr->a_lon_peak_mps2 = amax_abs;
+    if (pf->m == CORMP_M_STOP && tr->v[n - 1] > 0.0 && pf->b_stop > 0.0) {
+        return tr->s[n - 1] + tr->v[n - 1] * tr->v[n - 1] / (2.0 * pf->b_stop);
+    }
+    return tr->s[n - 1];
+}
+
+/* Nearest stop point for the front bumper (ego frame x), CORMP_FAR if none. */
+static double stop_point(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc)
+{
+    const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
+    double hx_e = 0.5 * w->ego.length_m, best = CORMP_FAR;
+    int i;
+    for (i = 0; i < (int)w->n_light; i++) {
+        const cormp_light_t *lt = &w->light[i];
+        if (lt->lane_id == l0->id && lt->state != CORMP_LIGHT_GREEN && lt->stop_line_x_m >= hx_e) {
+            best = cormp_min(best, lt->stop_line_x_m - p->inflate_lon_m);
+        }
+    }
+    for (i = 0; i < (int)w->n_crosswalk; i++) {
+        const cormp_crosswalk_t *c = &w->crosswalk[i];
+        double yc = cormp_lane_y(l0, c->x_near_m);
+        if (sc->cw_occupied[i] && c->x_near_m >= hx_e && c->y_right_m <= yc + 0.5 * l0->width_m &&
+            c->y_left_m >= yc - 0.5 * l0->width_m) {
+            best = cormp_min(best, c->x_near_m - p->inflate_lon_m);
+        }
+    }
+    for (i = 0; i < (int)sc->n_pred; i++) {
+        const cormp_pred_t *pr = &sc->pred[i];
+        double y0 = pr->y[0];
+        if (!pr->stopped || pr->x[0] <= 0.0 || pr->follower) {
+            continue;
+        }
+        if (pr->lane == sc->ego_lane || fabs(y0 - cormp_lane_y(l0, pr->x[0])) < pr->hy + 0.5 * w->ego.width_m) {
+            best = cormp_min(best, pr->x[0] - pr->hx - p->standstill_gap_m);
+        }
+    }
+    if (cormp_lane_really_ends(w, sc->ego_lane)) {
+        best = cormp_min(best, l0->x_end_m - p->inflate_lon_m);
+    }
+    return best;
+}
+
+int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
+                           int target_lane)
+{
+    cormp_traj_t *tr = &sc->traj[m];
+    int n = (int)sc->n_samples, k, nc;
+    uint8_t idx[CORMP_MAX_OBJECTS];
+    prof_t pf;
+    path_t path;
+    double v0 = w->ego.speed_mps, T = (double)(n - 1) * p->dt_s, D;
+    const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
+    const cormp_lane_t *lt = &w->lane[target_lane];
+    double hx_e = 0.5 * w->ego.length_m;
+
+    memset(&pf, 0, sizeof pf);
+    tr->target_lane = (int8_t)target_lane;
+    tr->dyn_fail = 0;
+    pf.m = m;
+    pf.cap = cormp_min(l0->speed_limit_mps, lt->speed_limit_mps);
+
+    /* First path estimate from the present speed, to find the leads. */
+    D = cormp_max(1.0, v0 * p->lc_duration_s);
+    for (k = 0; k < n; k++) {
+        tr->s[k] = v0 * (double)k * p->dt_s;
+    }
+    fill_path(w, sc, target_lane, D, tr, n);
+    nc = lead_candidates(p, w, sc, tr, n, idx);
+    path.l0 = l0;
+    path.lt = lt;
+    path.off0 = -cormp_lane_y(l0, 0.0);
+    path.D = D;
+
+    if (m == CORMP_M_KLD) {
+        double gap = 0.0, vl = 0.0;
+        if (lead_at(p, w, sc, tr, &path, 0, idx, nc, 0, 0.0, &gap, &vl) && vl < v0) {
+            pf.kld_follow = 1;
+            pf.kld_vl = vl;
+        }
+    }
+    if (is_lateral(m)) {
+        int c;
+        pf.target_free = 1;
+        for (c = 0; c < nc; c++) {
+            const cormp_pred_t *pr = &sc->pred[idx[c]];
+            if ((pr->lane == target_lane || pr->lane_end == target_lane) && pr->x[0] > 0.0 &&
+                pr->x[0] < v0 * T + p->crowd_ahead_m) {
+                pf.target_free = 0;
+            }
+        }
+    }
+    if (m == CORMP_M_STOP) {
+        double xs = stop_point(p, w, sc);
+        if (xs >= CORMP_FAR) {
+            pf.b_stop = p->stop_decel_mps2;
+            (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+        } else {
+            double d = xs - hx_e;
+            int it;
+            pf.b_stop = d > 0.05 ? v0 * v0 / (2.0 * d) : -p->a_min_mps2;
+            for (it = 0; it < CORMP_STOP_ITER; it++) {
+                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+                if (end <= d + 0.05 || d <= 0.05) {
+                    break;
+                }
+                if (pf.b_stop >= -p->a_min_mps2) {
+                    tr->dyn_fail = 1;
+                    break;
+                }
+                pf.b_stop = cormp_min(-p->a_min_mps2, pf.b_stop * 1.25 + 0.1);
+            }
+            if (it == CORMP_STOP_ITER) {
+                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+                tr->dyn_fail = (uint8_t)(end > d + 0.05);
+            }
+            if (d <= 0.05 && v0 > 0.1) {
+                tr->dyn_fail = 1; /* already at or past the stop point while moving */
+            }
+        }
+    } else {
+        (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+    }
+
+    /* Transition distance from the profile (extended at the end speed). */
+    {
+        double tl = p->lc_duration_s / p->dt_s;
+        int kl = (int)floor(tl);
+        if (kl < n - 1) {
+            double f = tl - (double)kl;
+            D = tr->s[kl] + f * (tr->s[kl + 1] - tr->s[kl]);
+        } else {
+            D = tr->s[n - 1] + tr->v[n - 1] * (p->lc_duration_s - T);
+        }
+        D = cormp_max(D, 1.0);
+    }
+    tr->lc_dist_m = D;
+    fill_path(w, sc, target_lane, D, tr, n);
+    {
+        double off0 = -cormp_lane_y(l0, 0.0);
+        double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - off0;
+        double alat = 0.0;
+        tr->slope_max = 1.5 * fabs(dy) / D;
+        for (k = 0; k < n; k++) {
+            alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(l0, lt, off0, D, tr->s[k])));
+            tr->lane[k] = (int8_t)cormp_lane_at(w, tr->s[k], tr->y[k]);
+        }
+        tr->a_lat_peak_mps2 = alat;
+    }
+    return 0;
+}
+
+/* ---- feasibility rules ---- */
+
+static int rule_lane(const cormp_world_t *w, const cormp_scene_t *sc, int m, int target, const cormp_traj_t *tr)
+{
+    int n = (int)sc->n_samples;
+    double front_end = tr->s[n - 1] + 0.5 * w->ego.length_m;
+    if (target < 0) {
+        return CORMP_REJ_NO_LANE;
+    }
+    if (cormp_lane_really_ends(w, target) && front_end > w->lane[target].x_end_m + 1e-6) {
+        return CORMP_REJ_NO_LANE; /* the lane ends within the maneuver */
+    }
+    if (is_lateral(m) && w->lane[target].x_start_m > 0.5 * tr->lc_dist_m) {
+        return CORMP_REJ_NO_LANE; /* it begins too far ahead to move into it */
+    }
+    return CORMP_REJ_NONE;
+}
+
+static int rule_lateral(const cormp_world_t *w, const cormp_scene_t *sc, int m, int target,
+                        const cormp_lat_ctx_t *lat)
+{
+    const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
+    const cormp_lane_t *lt = &w->lane[target];
+    if (lt->type == CORMP_LANE_SHOULDER || lt->type == CORMP_LANE_EMERGENCY) {
+        return CORMP_REJ_LANE_TYPE;
+    }
+    if (lt->restricted || lt->type == CORMP_LANE_BUS) {
+        return CORMP_REJ_RESTRICTED;
+    }
+    if (m == CORMP_M_CLL ? (crossing_forbidden(l0->mark_left) || crossing_forbidden(lt->mark_right))
+                         : (crossing_forbidden(l0->mark_right) || crossing_forbidden(lt->mark_left))) {
+        return CORMP_REJ_SOLID_LINE;
+    }
+    if (lat != NULL && lat->dwell_active && lat->committed != m) {
+        return CORMP_REJ_DWELL;
+    }
+    if (lat != NULL && lat->committed >= 0 && lat->committed != m) {
+        return CORMP_REJ_COMMITTED;
+    }
+    return CORMP_REJ_NONE;
+}
+
+/* Never above the limit of the lane the ego is in at that sample, except
+ * while decelerating toward it (the ego started above it). */
+static int rule_speed(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+                      const cormp_traj_t *tr)
+{
+    int k, n = (int)sc->n_samples;
+    for (k = 0; k < n; k++) {
+        int l = tr->lane[k] >= 0 ? tr->lane[k] : sc->ego_lane;
+        if (tr->v[k] > w->lane[l].speed_limit_mps + p->speed_tol_mps + 1e-9) {
+            int decreasing = (k == 0) ? (tr->a[0] < 0.0) : (tr->v[k] < tr->v[k - 1]);
+            if (!decreasing) {
+                return CORMP_REJ_SPEED_LIMIT;
+            }
+        }
+    }
+    return CORMP_REJ_NONE;
+}
+
+static int rule_dynamics(const cormp_params_t *p, const cormp_scene_t *sc, int m, const cormp_traj_t *tr)
+{
+    int k, n = (int)sc->n_samples;
+    if (tr->dyn_fail) {
+        return CORMP_REJ_DYNAMICS;
+    }
+    for (k = 0; k + 1 < n; k++) {
+        if (tr->a[k] < p->a_min_mps2 - 1e-9 || tr->a[k] > p->a_max_mps2 + 1e-9) {
+            return CORMP_REJ_DYNAMICS;
+        }
+    }
+    if (is_lateral(m) && tr->slope_max > CORMP_LC_SLOPE_MAX) {
+        return CORMP_REJ_DYNAMICS;
+    }
+    return CORMP_REJ_NONE;
+}
+
+/* Stop lines: the front bumper crossing the line of a light that controls
+ * the lane the ego is in at that moment. Lines already behind the front
+ * bumper are ignored (the ego is through). */
+static int rule_lights(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+                       const cormp_traj_t *tr)
+{
+    int i, k, n = (int)sc->n_samples, amber = 0;
+    double hx_e = 0.5 * w->ego.length_m;
+    for (i = 0; i < (int)w->n_light; i++) {
+        const cormp_light_t *lt = &w->light[i];
+        double x = lt->stop_line_x_m;
+        if (lt->state == CORMP_LIGHT_GREEN || x < hx_e) {
+            continue;
+        }
+        for (k = 1; k < n; k++) {
+            int l = tr->lane[k] >= 0 ? tr->lane[k] : sc->ego_lane;
+            if (tr->s[k - 1] + hx_e < x && tr->s[k] + hx_e >= x) {
+                if (w->lane[l].id != lt->lane_id) {
+                    break;
+                }
+                if (lt->state == CORMP_LIGHT_AMBER) {
+                    double d = x - hx_e;
+                    double need = w->ego.speed_mps * w->ego.speed_mps / (2.0 * cormp_max(d, 0.01));
+                    if (need <= p->amber_decel_mps2) {
+                        amber = 1;
+                    }
+                } else {
+                    return CORMP_REJ_RED_LIGHT; /* red or unknown */
+                }
+                break;
+            }
+        }
+    }
+    return amber ? CORMP_REJ_AMBER_LIGHT : CORMP_REJ_NONE;
+}
+
+static int rule_crosswalk(const cormp_world_t *w, const cormp_scene_t *sc, const cormp_traj_t *tr)
+{
+    int i, k, n = (int)sc->n_samples;
+    double hx_e = 0.5 * w->ego.length_m, hy_e = 0.5 * w->ego.width_m;
+    for (i = 0; i < (int)w->n_crosswalk; i++) {
+        const cormp_crosswalk_t *c = &w->crosswalk[i];
+        if (!sc->cw_occupied[i] || c->x_near_m < hx_e) {
+            continue;
+        }
+        for (k = 0; k < n; k++) {
+            if (tr->s[k] + hx_e > c->x_near_m) {
+                if (tr->y[k] - hy_e <= c->y_left_m && tr->y[k] + hy_e >= c->y_right_m) {
+                    return CORMP_REJ_CROSSWALK;
+                }
+                break;
+            }
+        }
+    }
+    return CORMP_REJ_NONE;
+}
+
+/* One pass over the predicted objects: collision, TTC, min gap and the
+ * safety resource (evaluation.c documents its formula). Objects whose whole
+ * sweep stays laterally clear of the ego's sweep by more than the largest
+ * margin in play are skipped: they cannot collide, have no TTC and leave
+ * mu_lat = 1. */
+static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, cormp_traj_t *tr,
+                        cormp_eval_t *ev)
+{
+    int i, k, n = (int)sc->n_samples, collide = 0;
+    double hx_e = 0.5 * w->ego.length_m;
+    double hy_e = 0.5 * w->ego.width_m + (is_lateral(m) ? hx_e * tr->slope_max : 0.0);
+    double ylo = tr->y[0], yhi = tr->y[0], T = (double)(n - 1) * p->dt_s;
+    double ttc_min = CORMP_FAR, gap_min = CORMP_FAR, safety = 1.0;
+    double margin = cormp_max(p->safe_lat_m, p->inflate_lat_m);
+    const cormp_lane_t *l0 = &w->lane[sc->ego_lane], *lt = &w->lane[tr->target_lane];
+    double off0 = -cormp_lane_y(l0, 0.0);
+    for (k = 1; k < n; k++) {
+        ylo = cormp_min(ylo, tr->y[k]);
+        yhi = cormp_max(yhi, tr->y[k]);
+    }
+    for (i = 0; i < (int)sc->n_pred; i++) {
+        const cormp_pred_t *pr = &sc->pred[i];
+        double unc_max = pr->unc0_m + p->growth_mps * T;
+        double sep = cormp_max(pr->ymin - pr->hy - (yhi + hy_e), (ylo - hy_e) - (pr->ymax + pr->hy));
+        if (sep > margin + unc_max) {
+            continue;
+        }
+        for (k = 0; k < n; k++) {
+            double unc = pr->unc0_m + p->growth_mps * (double)k * p->dt_s;
+            double dx = pr->x[k] - tr->s[k];
+            double lonc = fabs(dx) - pr->hx - hx_e;
+            double latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+            double lat_meet = latc, mu_lat;
+            if (dx > 0.0) {
+                /* lateral clearance where the ego's path reaches the object: a
+                 * lane change that will have left the lane by then is clear */
+                double ym = path_y(l0, lt, off0, tr->lc_dist_m, tr->s[k] + cormp_max(lonc, 0.0));
+                lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
+            }
+            mu_lat = cormp_clamp((lat_meet - unc) / p->safe_lat_m, 0.0, 1.0);
+            if (!pr->follower && latc < p->inflate_lat_m + unc) {
+                double closing = dx > 0.0 ? tr->v[k] - pr->vx : pr->vx - tr->v[k];
+                if (lonc < p->inflate_lon_m + unc) {
+                    collide = 1;
+                }
+                /* TTC where the paths meet: for an object ahead, the lateral
+                 * overlap is taken where the ego's path reaches it (a lane
+                 * change that will have left the lane by then is no conflict);
+                 * footprints inflated by inflate_lat_m only, the uncertainty
+                 * growth belongs to the overlap test above. */
+                if (closing > 1e-6 && lat_meet < p->inflate_lat_m) {
+                    ttc_min = cormp_min(ttc_min, cormp_max(lonc, 0.0) / closing);
+                }
+                if (dx > 0.0) {
+                    gap_min = cormp_min(gap_min, lonc);
+                }
+            }
+            if (mu_lat < 1.0) {
+                double gap = lonc - unc, d, mu_lon;
+                d = dx > 0.0 ? cormp_rss_distance(p, tr->v[k], cormp_max(0.0, pr->vx))
+                             : cormp_rss_distance(p, cormp_max(0.0, pr->vx), tr->v[k]);
+                mu_lon = cormp_mu_safety_pair(p, gap, d, lat_meet - unc);
+                safety = cormp_min(safety, mu_lon);
+            }
+        }
+    }
+    ev->ttc_min_s = ttc_min;
+    ev->min_gap_m = gap_min;
+    tr->mu_safety = safety;
+    if (collide) {
+        return CORMP_REJ_COLLISION;
+    }
+    if (ttc_min < p->ttc_min_s) {
+        return CORMP_REJ_TTC;
+    }
+    return CORMP_REJ_NONE;
+}
+
+static int target_of(const cormp_scene_t *sc, const cormp_world_t *w, int m)
+{
+    if (m == CORMP_M_CLL) {
+        return cormp_lane_of_rel(sc, (int)w->lane[sc->ego_lane].rel_index + 1);
+    }
+    if (m == CORMP_M_CLR) {
+        return cormp_lane_of_rel(sc, (int)w->lane[sc->ego_lane].rel_index - 1);
+    }
+    return sc->ego_lane;
+}
+
+void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
+                    const cormp_lat_ctx_t *lat, cormp_eval_t *ev)
+{
+    int target = target_of(sc, w, m);
+    int rej = CORMP_REJ_NONE, n = (int)sc->n_samples;
+    cormp_traj_t *tr = &sc->traj[m];
+
+    memset(ev, 0, sizeof *ev);
+    ev->ttc_min_s = CORMP_FAR;
+    ev->min_gap_m = CORMP_FAR;
+    tr->mu_safety = 0.0;
+    if (target < 0) {
+        ev->reject = CORMP_REJ_NO_LANE;
+        ev->target_lane_rel = (int8_t)(m == CORMP_M_CLL ? 1 : -1);
+        tr->target_lane = -1;
+        return;
+    }
+    (void)cormp_build_trajectory(p, w, sc, m, target);
+    ev->target_lane_rel = w->lane[target].rel_index;
+    ev->target_speed_mps = tr->v[n - 1];
+    ev->accel_mps2 = tr->a[0];
+    ev->end_s_m = tr->s[n - 1];
+    {
+        const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
+        const cormp_lane_t *lt = &w->lane[target];
+        double D = tr->lc_dist_m;
+        double y0 = tr->y[0], y3 = path_y(l0, lt, -cormp_lane_y(l0, 0.0), D, D);
+        ev->ctrl_x_m[0] = 0.0;
+        ev->ctrl_x_m[1] = D / 3.0;
+        ev->ctrl_x_m[2] = 2.0 * D / 3.0;
+        ev->ctrl_x_m[3] = D;
+        ev->ctrl_y_m[0] = y0;
+        ev->ctrl_y_m[1] = y0 + cormp_lane_dy(l0, 0.0) * D / 3.0;
+        ev->ctrl_y_m[2] = y3 - cormp_lane_dy(lt, D) * D / 3.0;
+        ev->ctrl_y_m[3] = y3;
+    }
+    rej = rule_lane(w, sc, m, target, tr);
+    if (rej == CORMP_REJ_NONE && is_lateral(m)) {
+        rej = rule_lateral(w, sc, m, target, lat);
+    }
+    if (rej == CORMP_REJ_NONE) {
+        rej = rule_speed(p, w, sc, tr);
+    }
+    if (rej == CORMP_REJ_NONE) {
+        rej = rule_dynamics(p, sc, m, tr);
+    }
+    if (rej == CORMP_REJ_NONE) {
+        rej = rule_lights(p, w, sc, tr);
+    }
+    if (rej == CORMP_REJ_NONE) {
+        rej = rule_crosswalk(w, sc, tr);
+    }
+    if (rej == CORMP_REJ_NONE) {
+        rej = rule_objects(p, w, sc, m, tr, ev);
+    }
+    ev->reject = (uint8_t)rej;
+    ev->feasible = (uint8_t)(rej == CORMP_REJ_NONE);
+}

@@ -1,0 +1,84 @@
+/*
+ * Private interface between the phases of the cormp core. Not installed;
+ * the core tests include it to check each phase on its own.
+ */
+#ifndef CORMP_CORE_INTERNAL_H
+#define CORMP_CORE_INTERNAL_H
+
+#include "cormp/cormp.h"
+
+/* Fixed design constants (not parameters: they shape the models, not the
+ * behaviour a user tunes). Each is explained where it is used. */
+#define CORMP_STOPPED_MPS 0.5      /* an object slower than this is "stopped" */
+#define CORMP_CW_INFLATE_M 0.5     /* crosswalk span inflation for occupancy */
+#define CORMP_LC_SLOPE_MAX 0.3     /* steepest lane change path slope dy/dx (about 17 deg) */
+#define CORMP_SPEED_GAIN 1.0       /* 1/s: a = gain * (v_target - v) near a target speed */
+#define CORMP_FOLLOW_KV 0.6        /* 1/s: speed term of the lead-following law */
+#define CORMP_FOLLOW_KG 0.2        /* 1/s^2: gap term of the lead-following law */
+#define CORMP_LAT_TURN_MPS 0.3     /* lateral speed above which an object changes lane */
+#define CORMP_CENTRE_TOL_M 0.5     /* a lane change is complete within this of the centre */
+#define CORMP_STOP_ITER 8          /* bounded iterations of the stop deceleration */
+#define CORMP_FAR 1e3              /* "none" for ttc_min_s and min_gap_m */
+
+static inline double cormp_clamp(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+static inline double cormp_min(double a, double b) { return a < b ? a : b; }
+static inline double cormp_max(double a, double b) { return a > b ? a : b; }
+static inline double cormp_abs(double a) { return a < 0.0 ? -a : a; }
+
+/* ---- lanes (recognition.c) ---- */
+double cormp_lane_y(const cormp_lane_t *l, double x);       /* centre line at x (clamped to its span) */
+double cormp_lane_dy(const cormp_lane_t *l, double x);      /* slope */
+double cormp_lane_ddy(const cormp_lane_t *l, double x);     /* second derivative */
+int cormp_lane_at(const cormp_world_t *w, double x, double y); /* lane index containing (x, y), -1 */
+int cormp_lane_of_rel(const cormp_scene_t *sc, int rel);    /* lane index, -1 if none */
+int cormp_lane_really_ends(const cormp_world_t *w, int lane);
+
+/* ---- phase 1: scenario recognition (recognition.c) ---- */
+void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc);
+/* a-priori lane index (see recognition.c for the policy) */
+int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc);
+
+/* ---- phase 2: identification (identification.c) ---- */
+/* Lateral decision context passed to feasibility. */
+typedef struct {
+    uint8_t dwell_active;     /* a lateral decision happened less than lc_dwell_s ago */
+    int8_t committed;         /* -1 none, else the maneuver held (CLL/CLR), or CORMP_M_KLS when
+                                 the ego is crossing/centring (all lateral options held) */
+} cormp_lat_ctx_t;
+
+void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
+                    const cormp_lat_ctx_t *lat, cormp_eval_t *ev);
+/* Build the longitudinal profile and the path of maneuver m into sc->traj[m].
+ * Returns 0, or a cormp_reject_t found while building (NO_LANE, DYNAMICS). */
+int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
+                           int target_lane);
+/* RSS minimum safe longitudinal distance, rear vehicle at v_rear, front at v_front. */
+double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front);
+
+/* ---- phase 3: evaluation (evaluation.c) ---- */
+double cormp_mu_linear_down(double x, double full, double zero); /* 1 at <= full, 0 at >= zero */
+double cormp_mu_comfort(const cormp_params_t *p, double a_lon_peak, double a_lat_peak);
+double cormp_mu_objective(double dist_m, double v_limit, double horizon_s, double v_sustain);
+double cormp_mu_apriori(const cormp_params_t *p, double lateral_dist_m, double lane_width_m, int urgent);
+double cormp_mu_energy(const cormp_params_t *p, double v_start, double v_end, double v_limit);
+double cormp_mu_crowd(const cormp_params_t *p, double weighted_count);
+double cormp_mu_safety_pair(const cormp_params_t *p, double gap_lon_m, double d_rss_m, double clear_lat_m);
+uint8_t cormp_state_of(const cormp_params_t *p, double mu);
+void cormp_evaluate(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, int m,
+                    const double weights[CORMP_N_RESOURCES], cormp_eval_t *ev);
+
+/* ---- phase 4: decision (decision.c) ---- */
+/* Preference order for ties: index 0 preferred. */
+extern const uint8_t cormp_tie_order[CORMP_N_MANEUVERS];
+void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, cormp_output_t *out);
+
+/* ---- validation (validate.c) ---- */
+cormp_status_t cormp_world_check(const cormp_world_t *w);
+
+/* ---- step.c ---- */
+void cormp_fill_fallback(const cormp_ctx_t *ctx, uint8_t reason, int32_t status, cormp_output_t *out);
+
+#endif /* CORMP_CORE_INTERNAL_H */

@@ -1,0 +1,319 @@
+/*
+ * Phase 1, scenario recognition (paper, "Methodology"): select the objects
+ * that interact with the ego within the horizon, predict each with a cubic
+ * Bezier curve at constant velocity, flag blocked lanes and occupied
+ * crosswalks, and derive the a-priori lane L_ap.
+ *
+ * Selection. An object is kept when
+ *   - exist_prob >= min_exist_prob;
+ *   - it is inside the longitudinal window that the horizon can reach:
+ *       x >= -(crowd_behind_m + max(0, vx - v_ego) * T)      (behind, closing in)
+ *       x <=  v_max * T + crowd_ahead_m + max(0, -vx) * T    (ahead, v_max = max(v_ego, lane limits))
+ *     the crowdedness windows double as the recognition margins, so that every
+ *     object the crowdedness resource counts is also predicted;
+ *   - its predicted lateral sweep comes within safe_lat_m of the corridor made
+ *     of the ego lane and the lanes at rel -1 and +1 (the lanes the ego can
+ *     reach). Pedestrians and bicycles walking toward the corridor (or a
+ *     crosswalk on it) are kept by the same sweep test.
+ *
+ * Prediction. T = horizon, D = vx * T. Control points are equally spaced in x
+ * (x0, x0 + D/3, x0 + 2D/3, x0 + D), so x(u) = x0 + D u and u = t / T is the
+ * time parameter at constant velocity.
+ *   - in a lane, |vy| <= CORMP_LAT_TURN_MPS: follow the lane centre, keeping the
+ *     lateral offset d = y0 - yc(x0): P0y = y0, P1y = y0 + yc'(x0) D/3,
+ *     P2y = P3y - yc'(x3) D/3, P3y = yc(x3) + d (Hermite end tangents);
+ *   - in a lane, |vy| > CORMP_LAT_TURN_MPS toward an existing neighbour lane:
+ *     P1y = y0 + vy T/3 (the lateral speed it has now), P2y = P3y = that
+ *     lane's centre at x3 if vy * T reaches it, else y0 + vy T;
+ *   - pedestrians, bicycles and objects in no lane: a straight line at (vx, vy).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+static double lane_x(const cormp_lane_t *l, double x)
+{
+    return cormp_clamp(x, l->x_start_m, l->x_end_m);
+}
+
+double cormp_lane_y(const cormp_lane_t *l, double x)
+{
+    double t = lane_x(l, x);
+    return l->c[0] + t * (l->c[1] + t * (l->c[2] + t * l->c[3]));
+}
+
+double cormp_lane_dy(const cormp_lane_t *l, double x)
+{
+    double t = lane_x(l, x);
+    return l->c[1] + t * (2.0 * l->c[2] + 3.0 * t * l->c[3]);
+}
+
+double cormp_lane_ddy(const cormp_lane_t *l, double x)
+{
+    double t = lane_x(l, x);
+    return 2.0 * l->c[2] + 6.0 * t * l->c[3];
+}
+
+int cormp_lane_at(const cormp_world_t *w, double x, double y)
+{
+    int i, best = -1;
+    double best_d = 1e30;
+    for (i = 0; i < (int)w->n_lane; i++) {
+        const cormp_lane_t *l = &w->lane[i];
+        double d;
+        if (x > l->x_end_m) {
+            continue; /* the lane has ended there */
+        }
+        d = fabs(y - cormp_lane_y(l, x));
+        if (d <= 0.5 * l->width_m && d < best_d) {
+            best_d = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
+/* A lane "really ends" (a merge, the end of an entry lane) when another
+ * lane goes on more than 10 m beyond its end; otherwise x_end_m is taken as
+ * the end of what perception sees, not of the road. */
+int cormp_lane_really_ends(const cormp_world_t *w, int lane)
+{
+    int i;
+    for (i = 0; i < (int)w->n_lane; i++) {
+        if (w->lane[i].x_end_m > w->lane[lane].x_end_m + 10.0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int cormp_lane_of_rel(const cormp_scene_t *sc, int rel)
+{
+    if (rel < -CORMP_MAX_LANES || rel > CORMP_MAX_LANES) {
+        return -1;
+    }
+    return sc->lane_of_rel[rel + CORMP_MAX_LANES];
+}
+
+static int is_vru(uint8_t cls)
+{
+    return cls == CORMP_CLASS_PEDESTRIAN || cls == CORMP_CLASS_BICYCLE;
+}
+
+/* Crowdedness weight of a class: how much of a lane it takes. */
+static double class_weight(uint8_t cls)
+{
+    switch (cls) {
+    case CORMP_CLASS_TRUCK:
+        return 2.0;
+    case CORMP_CLASS_MOTORBIKE:
+    case CORMP_CLASS_BICYCLE:
+    case CORMP_CLASS_PEDESTRIAN:
+        return 0.5;
+    default:
+        return 1.0;
+    }
+}
+
+static double bez(const double c[4], double u)
+{
+    double m = 1.0 - u;
+    return m * m * m * c[0] + 3.0 * m * m * u * c[1] + 3.0 * m * u * u * c[2] + u * u * u * c[3];
+}
+
+/* Predict object o into pr over n samples. */
+static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+                    const cormp_object_t *o, int n, cormp_pred_t *pr)
+{
+    double T = (double)(n - 1) * p->dt_s;
+    double D = o->vx_mps * T;
+    double x3 = o->x_m + D;
+    double ch = fabs(cos(o->heading_rad)), sh = fabs(sin(o->heading_rad));
+    int k, lane = is_vru(o->cls) ? -1 : cormp_lane_at(w, o->x_m, o->y_m);
+
+    pr->cls = o->cls;
+    pr->lane = (int8_t)lane;
+    pr->hx = 0.5 * o->length_m * ch + 0.5 * o->width_m * sh;
+    pr->hy = 0.5 * o->length_m * sh + 0.5 * o->width_m * ch;
+    pr->unc0_m = p->sigma_k * o->pos_std_m;
+    pr->vx = o->vx_mps;
+    pr->vy = o->vy_mps;
+    pr->weight = class_weight(o->cls) * o->exist_prob;
+    pr->stopped = (uint8_t)(hypot(o->vx_mps, o->vy_mps) < CORMP_STOPPED_MPS);
+    for (k = 0; k < CORMP_BEZIER_POINTS; k++) {
+        pr->ctrl_x[k] = o->x_m + D * (double)k / 3.0;
+    }
+    pr->ctrl_y[0] = o->y_m;
+    if (lane < 0) {
+        for (k = 1; k < CORMP_BEZIER_POINTS; k++) {
+            pr->ctrl_y[k] = o->y_m + o->vy_mps * T * (double)k / 3.0;
+        }
+    } else {
+        const cormp_lane_t *l = &w->lane[lane];
+        int next = -1;
+        if (fabs(o->vy_mps) > CORMP_LAT_TURN_MPS) {
+            next = cormp_lane_of_rel(sc, (int)l->rel_index + (o->vy_mps > 0.0 ? 1 : -1));
+        }
+        if (next >= 0) {
+            double yt = cormp_lane_y(&w->lane[next], x3);
+            double drift = o->y_m + o->vy_mps * T;
+            double y3 = (fabs(drift - o->y_m) >= fabs(yt - o->y_m)) ? yt : drift;
+            double p1 = o->y_m + o->vy_mps * T / 3.0;
+            if ((p1 - o->y_m) * (p1 - y3) > 0.0) {
+                p1 = y3; /* never overshoot the target lane */
+            }
+            pr->ctrl_y[1] = p1;
+            pr->ctrl_y[2] = y3;
+            pr->ctrl_y[3] = y3;
+        } else {
+            double d = o->y_m - cormp_lane_y(l, o->x_m);
+            double y3 = cormp_lane_y(l, x3) + d;
+            pr->ctrl_y[1] = o->y_m + cormp_lane_dy(l, o->x_m) * D / 3.0;
+            pr->ctrl_y[2] = y3 - cormp_lane_dy(l, x3) * D / 3.0;
+            pr->ctrl_y[3] = y3;
+        }
+    }
+    pr->xmin = pr->xmax = o->x_m;
+    pr->ymin = pr->ymax = o->y_m;
+    for (k = 0; k < n; k++) {
+        double u = (double)k / (double)(n - 1);
+        double x = o->x_m + D * u;
+        double y = bez(pr->ctrl_y, u);
+        pr->x[k] = x;
+        pr->y[k] = y;
+        pr->xmin = cormp_min(pr->xmin, x);
+        pr->xmax = cormp_max(pr->xmax, x);
+        pr->ymin = cormp_min(pr->ymin, y);
+        pr->ymax = cormp_max(pr->ymax, y);
+    }
+    pr->lane_end = (int8_t)(is_vru(o->cls) ? -1 : cormp_lane_at(w, pr->x[n - 1], pr->y[n - 1]));
+    pr->follower = (uint8_t)(o->x_m + pr->hx < -0.5 * w->ego.length_m &&
+                             fabs(o->y_m) < pr->hy + 0.5 * w->ego.width_m);
+}
+
+int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc)
+{
+    int rel, i;
+    if (w->route.valid) {
+        int l = cormp_lane_of_rel(sc, w->route.ap_lane_rel);
+        if (l >= 0) {
+            return l;
+        }
+        /* The route wants a lane we do not see: the nearest one toward it. */
+        rel = w->route.ap_lane_rel;
+        for (i = 0; i < 2 * CORMP_MAX_LANES && rel != 0; i++) {
+            rel += rel > 0 ? -1 : 1;
+            l = cormp_lane_of_rel(sc, rel);
+            if (l >= 0) {
+                return l;
+            }
+        }
+        return sc->ego_lane;
+    }
+    if (p->ap_policy == CORMP_AP_CURRENT) {
+        return sc->ego_lane;
+    }
+    /* Keep right: the rightmost unrestricted driving lane, skipping lanes
+     * blocked by a stopped object ahead (passing it is what the left lane is
+     * for); if every such lane is blocked, the rightmost one. */
+    {
+        int pass, best = -1;
+        for (pass = 0; pass < 2 && best < 0; pass++) {
+            for (rel = -CORMP_MAX_LANES; rel <= CORMP_MAX_LANES; rel++) {
+                int l = cormp_lane_of_rel(sc, rel);
+                if (l < 0 || w->lane[l].type != CORMP_LANE_DRIVING || w->lane[l].restricted) {
+                    continue;
+                }
+                if (pass == 0 && sc->blocked[l]) {
+                    continue;
+                }
+                best = l;
+                break;
+            }
+        }
+        return best >= 0 ? best : sc->ego_lane;
+    }
+}
+
+void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc)
+{
+    int i, k, n;
+    double T, v = w->ego.speed_mps, vmax = w->ego.speed_mps;
+    double hx_e = 0.5 * w->ego.length_m;
+    int c_lo = -1, c_hi = -1;
+
+    n = (int)floor(p->horizon_s / p->dt_s + 0.5) + 1;
+    if (n > CORMP_MAX_SAMPLES) {
+        n = CORMP_MAX_SAMPLES;
+    }
+    sc->n_samples = (uint16_t)n;
+    T = (double)(n - 1) * p->dt_s;
+    memset(sc->lane_of_rel, -1, sizeof sc->lane_of_rel);
+    memset(sc->blocked, 0, sizeof sc->blocked);
+    memset(sc->cw_occupied, 0, sizeof sc->cw_occupied);
+    sc->ego_lane = -1;
+    for (i = 0; i < (int)w->n_lane; i++) {
+        sc->lane_of_rel[w->lane[i].rel_index + CORMP_MAX_LANES] = (int8_t)i;
+        if (w->lane[i].rel_index == 0) {
+            sc->ego_lane = (int8_t)i;
+        }
+        vmax = cormp_max(vmax, w->lane[i].speed_limit_mps);
+    }
+    /* corridor: lanes rel -1..+1 that exist */
+    c_lo = cormp_lane_of_rel(sc, -1) >= 0 ? cormp_lane_of_rel(sc, -1) : sc->ego_lane;
+    c_hi = cormp_lane_of_rel(sc, 1) >= 0 ? cormp_lane_of_rel(sc, 1) : sc->ego_lane;
+
+    sc->n_pred = 0;
+    for (i = 0; i < (int)w->n_obj; i++) {
+        const cormp_object_t *o = &w->obj[i];
+        cormp_pred_t *pr;
+        double lo, hi, ylo, yhi, xm;
+        if (o->exist_prob < p->min_exist_prob) {
+            continue;
+        }
+        lo = -(p->crowd_behind_m + cormp_max(0.0, o->vx_mps - v) * T);
+        hi = vmax * T + p->crowd_ahead_m + cormp_max(0.0, -o->vx_mps) * T;
+        if (o->x_m < lo || o->x_m > hi) {
+            continue;
+        }
+        pr = &sc->pred[sc->n_pred];
+        predict(p, w, sc, o, n, pr);
+        pr->src = (uint16_t)i;
+        /* blocked lanes: a stopped road user ahead (not a pedestrian) */
+        if (pr->stopped && !is_vru(o->cls) && pr->lane >= 0 && o->x_m > hx_e) {
+            sc->blocked[pr->lane] = 1;
+        }
+        /* lateral corridor at the object's mean x */
+        xm = 0.5 * (pr->xmin + pr->xmax);
+        ylo = cormp_lane_y(&w->lane[c_lo], xm) - 0.5 * w->lane[c_lo].width_m - p->safe_lat_m;
+        yhi = cormp_lane_y(&w->lane[c_hi], xm) + 0.5 * w->lane[c_hi].width_m + p->safe_lat_m;
+        if (pr->ymax + pr->hy < ylo || pr->ymin - pr->hy > yhi) {
+            continue;
+        }
+        sc->n_pred++;
+    }
+    /* Crosswalk occupancy: a pedestrian or bicycle inside the inflated span
+     * now or at any sample of its straight-line prediction. All VRUs count,
+     * not only the selected ones. */
+    for (k = 0; k < (int)w->n_crosswalk; k++) {
+        const cormp_crosswalk_t *c = &w->crosswalk[k];
+        for (i = 0; i < (int)w->n_obj && !sc->cw_occupied[k]; i++) {
+            const cormp_object_t *o = &w->obj[i];
+            int j;
+            double m = CORMP_CW_INFLATE_M + 0.5 * cormp_max(o->length_m, o->width_m);
+            if (!is_vru(o->cls) || o->exist_prob < p->min_exist_prob) {
+                continue;
+            }
+            for (j = 0; j < n; j++) {
+                double t = (double)j * p->dt_s;
+                double x = o->x_m + o->vx_mps * t, y = o->y_m + o->vy_mps * t;
+                if (x >= c->x_near_m - m && x <= c->x_far_m + m && y >= c->y_right_m - m && y <= c->y_left_m + m) {
+                    sc->cw_occupied[k] = 1;
+                    break;
+                }
+            }
+        }
+    }
+    sc->ap_lane = (int8_t)cormp_apriori_lane(p, w, sc);
+}

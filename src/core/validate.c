@@ -1,0 +1,169 @@
+/*
+ * Validation of a world snapshot: everything that comes from outside is
+ * checked before any phase runs (finite numbers, ranges, counts, enums,
+ * unique ids, one ego lane). The first error found is returned.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+void cormp_world_clear(cormp_world_t *w)
+{
+    if (w != NULL) {
+        memset(w, 0, sizeof *w);
+    }
+}
+
+#define FIN(x)                         \
+    do {                               \
+        if (!isfinite(x)) {            \
+            return CORMP_ERR_NOT_FINITE; \
+        }                              \
+    } while (0)
+
+static cormp_status_t check_ego(const cormp_ego_t *e)
+{
+    FIN(e->speed_mps);
+    FIN(e->accel_mps2);
+    FIN(e->yaw_rate_rps);
+    FIN(e->lat_offset_m);
+    FIN(e->heading_rad);
+    FIN(e->length_m);
+    FIN(e->width_m);
+    if (e->speed_mps < 0.0 || e->speed_mps > 100.0 || e->length_m <= 0.0 || e->width_m <= 0.0 ||
+        e->length_m > 30.0 || e->width_m > 5.0 || fabs(e->heading_rad) > 3.2 || fabs(e->accel_mps2) > 50.0 ||
+        fabs(e->lat_offset_m) > 20.0) {
+        return CORMP_ERR_RANGE;
+    }
+    return CORMP_OK;
+}
+
+static cormp_status_t check_object(const cormp_object_t *o)
+{
+    FIN(o->x_m);
+    FIN(o->y_m);
+    FIN(o->heading_rad);
+    FIN(o->vx_mps);
+    FIN(o->vy_mps);
+    FIN(o->length_m);
+    FIN(o->width_m);
+    FIN(o->exist_prob);
+    FIN(o->pos_std_m);
+    if (o->cls >= CORMP_CLASS_COUNT) {
+        return CORMP_ERR_ENUM;
+    }
+    if (o->length_m <= 0.0 || o->width_m <= 0.0 || o->length_m > 50.0 || o->width_m > 10.0 ||
+        o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 || o->pos_std_m > 50.0 ||
+        fabs(o->x_m) > 1e4 || fabs(o->y_m) > 1e4 || fabs(o->vx_mps) > 150.0 || fabs(o->vy_mps) > 150.0) {
+        return CORMP_ERR_RANGE;
+    }
+    return CORMP_OK;
+}
+
+static cormp_status_t check_lane(const cormp_lane_t *l)
+{
+    int i;
+    for (i = 0; i < 4; i++) {
+        FIN(l->c[i]);
+    }
+    FIN(l->x_start_m);
+    FIN(l->x_end_m);
+    FIN(l->width_m);
+    FIN(l->speed_limit_mps);
+    if (l->mark_left >= CORMP_MARK_COUNT || l->mark_right >= CORMP_MARK_COUNT || l->type >= CORMP_LANE_TYPE_COUNT ||
+        l->restricted > 1) {
+        return CORMP_ERR_ENUM;
+    }
+    if (l->width_m <= 0.0 || l->width_m > 10.0 || l->speed_limit_mps <= 0.0 || l->speed_limit_mps > 100.0 ||
+        !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > 1e4 || fabs(l->x_end_m) > 1e4 ||
+        fabs(l->c[0]) > 1e3) {
+        return CORMP_ERR_RANGE;
+    }
+    return CORMP_OK;
+}
+
+cormp_status_t cormp_world_check(const cormp_world_t *w)
+{
+    int i, j, n_ego = 0;
+    cormp_status_t st;
+    if (w == NULL) {
+        return CORMP_ERR_NULL;
+    }
+    if (w->n_obj > CORMP_MAX_OBJECTS || w->n_lane > CORMP_MAX_LANES || w->n_light > CORMP_MAX_LIGHTS ||
+        w->n_crosswalk > CORMP_MAX_CROSSWALKS) {
+        return CORMP_ERR_CAPACITY;
+    }
+    st = check_ego(&w->ego);
+    if (st != CORMP_OK) {
+        return st;
+    }
+    for (i = 0; i < (int)w->n_obj; i++) {
+        st = check_object(&w->obj[i]);
+        if (st != CORMP_OK) {
+            return st;
+        }
+        for (j = 0; j < i; j++) {
+            if (w->obj[j].id == w->obj[i].id) {
+                return CORMP_ERR_DUPLICATE;
+            }
+        }
+    }
+    for (i = 0; i < (int)w->n_lane; i++) {
+        st = check_lane(&w->lane[i]);
+        if (st != CORMP_OK) {
+            return st;
+        }
+        if (w->lane[i].rel_index < -CORMP_MAX_LANES || w->lane[i].rel_index > CORMP_MAX_LANES) {
+            return CORMP_ERR_RANGE;
+        }
+        for (j = 0; j < i; j++) {
+            if (w->lane[j].id == w->lane[i].id || w->lane[j].rel_index == w->lane[i].rel_index) {
+                return CORMP_ERR_DUPLICATE;
+            }
+        }
+        if (w->lane[i].rel_index == 0) {
+            n_ego++;
+        }
+    }
+    if (n_ego != 1) {
+        return CORMP_ERR_NO_EGO_LANE;
+    }
+    for (i = 0; i < (int)w->n_light; i++) {
+        const cormp_light_t *l = &w->light[i];
+        FIN(l->stop_line_x_m);
+        if (l->state >= CORMP_LIGHT_COUNT) {
+            return CORMP_ERR_ENUM;
+        }
+        if (fabs(l->stop_line_x_m) > 1e4) {
+            return CORMP_ERR_RANGE;
+        }
+    }
+    for (i = 0; i < (int)w->n_crosswalk; i++) {
+        const cormp_crosswalk_t *c = &w->crosswalk[i];
+        FIN(c->x_near_m);
+        FIN(c->x_far_m);
+        FIN(c->y_right_m);
+        FIN(c->y_left_m);
+        if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m) || fabs(c->x_near_m) > 1e4 ||
+            fabs(c->x_far_m) > 1e4 || fabs(c->y_right_m) > 1e4 || fabs(c->y_left_m) > 1e4) {
+            return CORMP_ERR_RANGE;
+        }
+    }
+    if (w->route.valid > 1) {
+        return CORMP_ERR_ENUM;
+    }
+    if (w->route.valid) {
+        FIN(w->route.dist_to_required_m);
+        if (w->route.dist_to_required_m < 0.0 || w->route.ap_lane_rel < -CORMP_MAX_LANES ||
+            w->route.ap_lane_rel > CORMP_MAX_LANES) {
+            return CORMP_ERR_RANGE;
+        }
+    }
+    return CORMP_OK;
+}
+
+cormp_status_t cormp_world_validate(const cormp_world_t *w)
+{
+    return cormp_world_check(w);
+}
