@@ -80,13 +80,18 @@ cormp_status_t cormp_synth_write(const cormp_synth_t *s, const char *path, uint6
     if (st != CORMP_OK) {
         return st;
     }
-    double obj_x0[64], obj_v[64];
+    /* Object i keeps to one side of the ego (ahead or behind, 25..145 m away)
+     * and drifts around its place: rel(t) = base + amp sin(w t + phase), so
+     * traffic moves relative to the ego but never drives through it. */
+    double base[64], amp[64], omega[64], phase[64];
     uint32_t rng = s->seed;
-    int per_lane = (s->n_objects + s->n_lanes - 1) / s->n_lanes;
     for (int i = 0; i < s->n_objects; i++) {
         int slot = i / s->n_lanes;
-        obj_x0[i] = -150.0 + 300.0 * ((double)slot + 0.5) / (per_lane > 0 ? per_lane : 1) + (double)(lcg(&rng) % 7);
-        obj_v[i] = s->ego_speed_mps - 4.0 + 8.0 * (double)(lcg(&rng) % 1000) / 1000.0;
+        double side = (slot % 2 == 0) ? 1.0 : -1.0;
+        base[i] = side * (35.0 + 100.0 * (double)(lcg(&rng) % 1000) / 1000.0 + 2.0 * (double)slot);
+        amp[i] = 3.0 + 7.0 * (double)(lcg(&rng) % 1000) / 1000.0;
+        omega[i] = 0.02 + 0.08 * (double)(lcg(&rng) % 1000) / 1000.0;
+        phase[i] = 6.283 * (double)(lcg(&rng) % 1000) / 1000.0;
     }
     uint64_t n_cycles = (uint64_t)floor(s->duration_s * s->rate_hz) + 1;
     uint64_t events = 0;
@@ -126,16 +131,11 @@ cormp_status_t cormp_synth_write(const cormp_synth_t *s, const char *path, uint6
         g_objs.n_obj = (int16_t)s->n_objects;
         for (int i = 0; i < s->n_objects; i++) {
             cormp_object_msg_t *o = &g_objs.obj[i];
-            double rel = obj_x0[i] + (obj_v[i] - s->ego_speed_mps) * t;
-            rel = fmod(rel + 150.0, 300.0);
-            if (rel < 0.0) {
-                rel += 300.0;
-            }
             o->id = i + 1;
             o->cls = 1;
-            o->x_m = rel - 150.0;
+            o->x_m = base[i] + amp[i] * sin(omega[i] * t + phase[i]);
             o->y_m = (double)(i % s->n_lanes) * CORMP_SYNTH_LANE_W - y;
-            o->vx_mps = obj_v[i];
+            o->vx_mps = s->ego_speed_mps + amp[i] * omega[i] * cos(omega[i] * t + phase[i]);
             o->length_m = 4.5;
             o->width_m = 1.8;
             o->exist_prob = 1.0;

@@ -8,7 +8,8 @@
  * ego_speed_mps; lane changes follow the script (start time, direction,
  * lc_duration_s, a half-cosine lateral profile). Objects: n_objects cars,
  * object i in lane i % n_lanes at a speed from a fixed pseudo-random
- * sequence (seed), kept within +-150 m of the ego (they wrap around).
+ * sequence (seed), ahead of or behind the ego at 25..145 m, drifting around
+ * their place (they never drive through the ego).
  */
 #ifndef CORMP_REPLAY_SYNTH_H
 #define CORMP_REPLAY_SYNTH_H
