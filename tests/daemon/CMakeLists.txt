@@ -1,0 +1,24 @@
+# cormpd tests: configuration, in-process over memq://, no heap in the
+find_package(Threads REQUIRED)
+# cycle, and end to end with the real binary over udpm (LABELS udpm: these
+# need a multicast route, see tools/test.sh).
+add_executable(test_daemon_config test_config.c)
+target_link_libraries(test_daemon_config PRIVATE cormpd_lib PkgConfig::CMOCKA cormp_warnings)
+add_test(NAME daemon_config COMMAND test_daemon_config ${PROJECT_SOURCE_DIR}/config/cormpd.ini)
+
+add_executable(test_daemon_memq test_memq.c)
+target_link_libraries(test_daemon_memq PRIVATE cormpd_lib cormp_testmsg PkgConfig::CMOCKA cormp_warnings m)
+add_test(NAME daemon_memq COMMAND test_daemon_memq)
+add_test(NAME daemon_inproc_udpm COMMAND test_daemon_memq "udpm://239.255.76.67:7811?ttl=0")
+set_tests_properties(daemon_inproc_udpm PROPERTIES LABELS udpm TIMEOUT 60)
+
+# malloc is interposed here, which AddressSanitizer does too.
+if(NOT CORMP_SANITIZE)
+  add_executable(test_daemon_alloc test_alloc.c)
+  target_link_libraries(test_daemon_alloc PRIVATE cormpd_lib cormp_testmsg PkgConfig::CMOCKA Threads::Threads
+                        cormp_warnings m)
+  target_link_options(test_daemon_alloc PRIVATE -Wl,--wrap=lcm_handle -Wl,--wrap=lcm_publish)
+  add_test(NAME daemon_alloc COMMAND test_daemon_alloc)
+  add_test(NAME daemon_alloc_udpm COMMAND test_daemon_alloc "udpm://239.255.76.67:7812?ttl=0")
+  set_tests_properties(daemon_alloc_udpm PROPERTIES LABELS udpm TIMEOUT 60)
+endif()
