@@ -9,8 +9,8 @@
 
 #include "driver.h"
 
-#define PATH_SAMPLES 32 /* Bezier samples for the arc-length table */
-#define TIME_SAMPLES 40 /* time steps over the horizon */
+#define PATH_SAMPLES 16 /* Bezier samples for the arc-length table */
+#define TIME_SAMPLES 20 /* time steps over the horizon (0.2 s at 4 s) */
 #define TIE_EPS 1e-9
 
 void cormp_baseline_params_default(cormp_baseline_params_t *p)

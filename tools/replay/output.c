@@ -1,11 +1,11 @@
 /*
- * File writers of cormp-replay. Every number goes through num(): %.6g for
- * finite values, null (JSON) or empty (CSV) otherwise, so output never
- * depends on anything but the values.
+ * File writers of cormp-replay. Every per-cycle number goes through
+ * put_num(), so output depends on nothing but the values.
  */
 #include "output.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 const char *cormp_out_maneuver_str(int m)
@@ -21,61 +21,202 @@ const char *cormp_out_resource_str(int r)
     return r >= 0 && r < CORMP_N_RESOURCES ? names[r] : "unknown";
 }
 
-static void num(FILE *f, double v, int json)
+/* A line is built in memory and written with one fwrite: printf's
+ * floating-point path dominated the replay's time with outputs on. */
+typedef struct {
+    char b[8192];
+    size_t n;
+} line_t;
+
+static void put(line_t *l, const char *s)
 {
-    if (isfinite(v)) {
-        /* -0 prints as 0: same bytes whatever the sign of a zero result */
-        fprintf(f, "%.6g", v == 0.0 ? 0.0 : v);
-    } else if (json) {
-        fputs("null", f);
+    for (size_t i = 0; s[i] != '\0' && l->n < sizeof l->b - 1; i++) {
+        l->b[l->n++] = s[i];
     }
+}
+
+static void put_ch(line_t *l, char c)
+{
+    if (l->n < sizeof l->b - 1) {
+        l->b[l->n++] = c;
+    }
+}
+
+static void put_u64(line_t *l, uint64_t v)
+{
+    char d[24];
+    int k = 0;
+    do {
+        d[k++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v > 0 && k < 24);
+    while (k > 0) {
+        put_ch(l, d[--k]);
+    }
+}
+
+static void put_i64(line_t *l, int64_t v)
+{
+    if (v < 0) {
+        put_ch(l, '-');
+        put_u64(l, (uint64_t)0 - (uint64_t)v);
+    } else {
+        put_u64(l, (uint64_t)v);
+    }
+}
+
+/*
+ * Numbers: fixed point with at most `dec` decimals (6 for values, 4 for
+ * t_s), trailing zeros dropped ("25", "0.517747", "-1.5"); magnitudes of
+ * 1e12 and more in %.6g. The digits come from one llround of |v| * 10^dec,
+ * so the text depends only on the value. Not finite: null in JSON, empty
+ * in CSV.
+ */
+static void put_num(line_t *l, double v, int json, int dec)
+{
+    if (!isfinite(v)) {
+        if (json) {
+            put(l, "null");
+        }
+        return;
+    }
+    double a = fabs(v);
+    if (a >= 1e12) {
+        char tmp[40];
+        snprintf(tmp, sizeof tmp, "%.6g", v);
+        put(l, tmp);
+        return;
+    }
+    int64_t scale = dec == 4 ? 10000 : 1000000;
+    int64_t q = llround(a * (double)scale);
+    if (q == 0) {
+        put_ch(l, '0');
+        return;
+    }
+    if (v < 0.0) {
+        put_ch(l, '-');
+    }
+    put_i64(l, q / scale);
+    int64_t frac = q % scale;
+    if (frac != 0) {
+        char d[8];
+        int nd = dec == 4 ? 4 : 6;
+        for (int k = nd - 1; k >= 0; k--) {
+            d[k] = (char)('0' + (int)(frac % 10));
+            frac /= 10;
+        }
+        while (nd > 0 && d[nd - 1] == '0') {
+            nd--;
+        }
+        put_ch(l, '.');
+        for (int k = 0; k < nd; k++) {
+            put_ch(l, d[k]);
+        }
+    }
+}
+
+static void key(line_t *l, const char *k)
+{
+    put(l, ", \"");
+    put(l, k);
+    put(l, "\": ");
+}
+
+static void qstr(line_t *l, const char *s)
+{
+    put_ch(l, '"');
+    put(l, s);
+    put_ch(l, '"');
+}
+
+static void flush_line(FILE *f, line_t *l)
+{
+    put_ch(l, '\n');
+    (void)fwrite(l->b, 1, l->n, f);
+    l->n = 0;
 }
 
 void cormp_out_jsonl(FILE *f, const cormp_cycle_rec_t *r)
 {
-    fprintf(f, "{\"t_s\": %.4f, \"utime\": %lld, \"cycle\": %llu, \"decision\": \"%s\", \"fallback\": %u, "
-               "\"lat_mode\": %u, \"target_speed_mps\": ",
-            r->t_s, (long long)r->utime, (unsigned long long)r->cycle, cormp_out_maneuver_str(r->decision),
-            (unsigned)r->fallback, (unsigned)r->lat_mode);
-    num(f, r->target_speed_mps, 1);
-    fputs(", \"accel_cmd_mps2\": ", f);
-    num(f, r->accel_cmd_mps2, 1);
-    fputs(", \"margin\": ", f);
-    num(f, r->margin, 1);
-    fputs(", \"ego_speed_mps\": ", f);
-    num(f, r->ego_speed_mps, 1);
-    fputs(", \"ego_accel_mps2\": ", f);
-    num(f, r->ego_accel_mps2, 1);
-    fprintf(f, ", \"ego_lane_id\": %ld, \"driver_lat\": \"%s\", \"driver_lon\": \"%s\", \"baselines\": {",
-            (long)r->ego_lane_id, cormp_lat_dir_str(r->driver_lat), cormp_lon_dec_str(r->driver_lon));
+    static line_t l;
+    l.n = 0;
+    put(&l, "{\"t_s\": ");
+    put_num(&l, r->t_s, 1, 4);
+    key(&l, "utime");
+    put_i64(&l, r->utime);
+    key(&l, "cycle");
+    put_u64(&l, r->cycle);
+    key(&l, "decision");
+    qstr(&l, cormp_out_maneuver_str(r->decision));
+    key(&l, "fallback");
+    put_u64(&l, r->fallback);
+    key(&l, "lat_mode");
+    put_u64(&l, r->lat_mode);
+    key(&l, "target_speed_mps");
+    put_num(&l, r->target_speed_mps, 1, 6);
+    key(&l, "accel_cmd_mps2");
+    put_num(&l, r->accel_cmd_mps2, 1, 6);
+    key(&l, "margin");
+    put_num(&l, r->margin, 1, 6);
+    key(&l, "ego_speed_mps");
+    put_num(&l, r->ego_speed_mps, 1, 6);
+    key(&l, "ego_accel_mps2");
+    put_num(&l, r->ego_accel_mps2, 1, 6);
+    key(&l, "ego_lane_id");
+    put_i64(&l, r->ego_lane_id);
+    key(&l, "driver_lat");
+    qstr(&l, cormp_lat_dir_str(r->driver_lat));
+    key(&l, "driver_lon");
+    qstr(&l, cormp_lon_dec_str(r->driver_lon));
+    put(&l, ", \"baselines\": {");
     for (int b = 0; b < CORMP_N_BASELINES; b++) {
-        fprintf(f, "%s\"%s\": \"%s\"", b ? ", " : "", cormp_baseline_str(b), cormp_lat_dir_str(r->bl_lat[b]));
+        if (b) {
+            put(&l, ", ");
+        }
+        qstr(&l, cormp_baseline_str(b));
+        put(&l, ": ");
+        qstr(&l, cormp_lat_dir_str(r->bl_lat[b]));
     }
-    fputs("}, \"baseline_speed\": {", f);
+    put(&l, "}, \"baseline_speed\": {");
     for (int b = 0; b < CORMP_N_BASELINES; b++) {
-        fprintf(f, "%s\"%s\": ", b ? ", " : "", cormp_baseline_str(b));
-        num(f, r->bl_speed[b], 1);
+        if (b) {
+            put(&l, ", ");
+        }
+        qstr(&l, cormp_baseline_str(b));
+        put(&l, ": ");
+        put_num(&l, r->bl_speed[b], 1, 6);
     }
-    fputs("}, \"maneuvers\": {", f);
+    put(&l, "}, \"maneuvers\": {");
     for (int m = 0; m < CORMP_N_MANEUVERS; m++) {
         const cormp_rec_eval_t *e = &r->m[m];
-        fprintf(f, "%s\"%s\": {\"feasible\": %s, \"reject\": \"%s\", \"mu\": [", m ? ", " : "",
-                cormp_out_maneuver_str(m), e->feasible ? "true" : "false", cormp_reject_str(e->reject));
+        if (m) {
+            put(&l, ", ");
+        }
+        qstr(&l, cormp_out_maneuver_str(m));
+        put(&l, ": {\"feasible\": ");
+        put(&l, e->feasible ? "true" : "false");
+        key(&l, "reject");
+        qstr(&l, cormp_reject_str(e->reject));
+        put(&l, ", \"mu\": [");
         for (int k = 0; k < CORMP_N_RESOURCES; k++) {
             if (k) {
-                fputs(", ", f);
+                put(&l, ", ");
             }
-            num(f, e->mu[k], 1);
+            put_num(&l, e->mu[k], 1, 6);
         }
-        fputs("], \"state\": [", f);
+        put(&l, "], \"state\": [");
         for (int k = 0; k < CORMP_N_RESOURCES; k++) {
-            fprintf(f, "%s\"%s\"", k ? ", " : "", cormp_state_str(e->state[k]));
+            if (k) {
+                put(&l, ", ");
+            }
+            qstr(&l, cormp_state_str(e->state[k]));
         }
-        fputs("], \"V\": ", f);
-        num(f, e->value, 1);
-        fputc('}', f);
+        put(&l, "], \"V\": ");
+        put_num(&l, e->value, 1, 6);
+        put_ch(&l, '}');
     }
-    fputs("}}\n", f);
+    put(&l, "}}");
+    flush_line(f, &l);
 }
 
 void cormp_out_csv_header(FILE *f)
@@ -101,37 +242,52 @@ void cormp_out_csv_header(FILE *f)
 
 void cormp_out_csv(FILE *f, const cormp_cycle_rec_t *r)
 {
-    fprintf(f, "%.4f,%lld,%llu,%s,%u,%u,", r->t_s, (long long)r->utime, (unsigned long long)r->cycle,
-            cormp_out_maneuver_str(r->decision), (unsigned)r->fallback, (unsigned)r->lat_mode);
-    num(f, r->target_speed_mps, 0);
-    fputc(',', f);
-    num(f, r->accel_cmd_mps2, 0);
-    fputc(',', f);
-    num(f, r->margin, 0);
-    fputc(',', f);
-    num(f, r->ego_speed_mps, 0);
-    fputc(',', f);
-    num(f, r->ego_accel_mps2, 0);
-    fprintf(f, ",%ld,%s,%s", (long)r->ego_lane_id, cormp_lat_dir_str(r->driver_lat),
-            cormp_lon_dec_str(r->driver_lon));
+    static line_t l;
+    l.n = 0;
+    put_num(&l, r->t_s, 0, 4);
+    put_ch(&l, ',');
+    put_i64(&l, r->utime);
+    put_ch(&l, ',');
+    put_u64(&l, r->cycle);
+    put_ch(&l, ',');
+    put(&l, cormp_out_maneuver_str(r->decision));
+    put_ch(&l, ',');
+    put_u64(&l, r->fallback);
+    put_ch(&l, ',');
+    put_u64(&l, r->lat_mode);
+    const double sc[5] = {r->target_speed_mps, r->accel_cmd_mps2, r->margin, r->ego_speed_mps, r->ego_accel_mps2};
+    for (int i = 0; i < 5; i++) {
+        put_ch(&l, ',');
+        put_num(&l, sc[i], 0, 6);
+    }
+    put_ch(&l, ',');
+    put_i64(&l, r->ego_lane_id);
+    put_ch(&l, ',');
+    put(&l, cormp_lat_dir_str(r->driver_lat));
+    put_ch(&l, ',');
+    put(&l, cormp_lon_dec_str(r->driver_lon));
     for (int b = 0; b < CORMP_N_BASELINES; b++) {
-        fprintf(f, ",%s", cormp_lat_dir_str(r->bl_lat[b]));
+        put_ch(&l, ',');
+        put(&l, cormp_lat_dir_str(r->bl_lat[b]));
     }
     for (int b = 0; b < CORMP_N_BASELINES; b++) {
-        fputc(',', f);
-        num(f, r->bl_speed[b], 0);
+        put_ch(&l, ',');
+        put_num(&l, r->bl_speed[b], 0, 6);
     }
     for (int m = 0; m < CORMP_N_MANEUVERS; m++) {
         const cormp_rec_eval_t *e = &r->m[m];
-        fputc(',', f);
-        num(f, e->value, 0);
-        fprintf(f, ",%u,%s", (unsigned)e->feasible, cormp_reject_str(e->reject));
+        put_ch(&l, ',');
+        put_num(&l, e->value, 0, 6);
+        put_ch(&l, ',');
+        put_u64(&l, e->feasible);
+        put_ch(&l, ',');
+        put(&l, cormp_reject_str(e->reject));
         for (int k = 0; k < CORMP_N_RESOURCES; k++) {
-            fputc(',', f);
-            num(f, e->mu[k], 0);
+            put_ch(&l, ',');
+            put_num(&l, e->mu[k], 0, 6);
         }
     }
-    fputc('\n', f);
+    flush_line(f, &l);
 }
 
 /* JSON string with the characters that need it escaped (channel names and
