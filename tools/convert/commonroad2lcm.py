@@ -282,6 +282,25 @@ class Road:
             return "right"
         return "other"
 
+    def neighbour(self, i: int, side: str, p: np.ndarray) -> int | None:
+        """The same-direction lanelet beside lanelet i at position p: i's own neighbour, else (near a
+        lanelet boundary, where maps often leave the link out) the neighbour of its successor or
+        predecessor when p lies beside that one."""
+        adj = self.left if side == "left" else self.right
+        if adj[i] is not None:
+            return adj[i]
+        best, best_d = None, math.inf
+        for x in sorted(self.succ[i] + self.pred[i]):
+            n = adj[x]
+            if n is None or self.lane[n] == self.lane[i]:
+                continue
+            line, _, _ = self.polyline(n, 30.0, 30.0)
+            off, _, s = project(line, p)
+            total = float(np.sum(np.linalg.norm(np.diff(line, axis=0), axis=1)))
+            if 0.0 < s < total and abs(off) < 2.0 * self.width_at(n, p) and abs(off) < best_d:
+                best, best_d = n, abs(off)
+        return best
+
     def _real_end(self, i: int) -> bool:
         """True when lanelet i ends and the road goes on beside it (a lane drop, not the map edge)."""
         return not self.succ[i] and any(n is not None and self.succ[n] for n in (self.left[i], self.right[i]))
@@ -553,12 +572,18 @@ class Converter:
                 if cur is not None:
                     chain = [(0, cur)]
                     j, r = cur, 0
-                    while road.left[j] is not None and len(chain) < cl.MAX_LANES and r < 4:
-                        j, r = road.left[j], r + 1
+                    while len(chain) < cl.MAX_LANES and r < 4:
+                        j = road.neighbour(j, "left", ego.pos[i])
+                        if j is None:
+                            break
+                        r += 1
                         chain.append((r, j))
                     j, r = cur, 0
-                    while road.right[j] is not None and len(chain) < cl.MAX_LANES and r > -4:
-                        j, r = road.right[j], r - 1
+                    while len(chain) < cl.MAX_LANES and r > -4:
+                        j = road.neighbour(j, "right", ego.pos[i])
+                        if j is None:
+                            break
+                        r -= 1
                         chain.append((r, j))
                     for rel, lid in chain:
                         line, rs, re_ = road.polyline(lid, opt.ahead + 20, opt.behind + 20,
