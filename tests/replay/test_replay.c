@@ -315,6 +315,41 @@ static void test_replay_empty_and_garbage_log(void **state)
     assert_int_equal(g_rep.res.ev.log.garbage_bytes, 1000);
 }
 
+static void write_scene(int64_t t, int64_t seq)
+{
+    write_ego(t, seq);
+    int n = enc_objects(t, seq, g_buf);
+    assert_int_equal(cormp_eventlog_write(&g_wr, "CORMP_OBJECTS", t, g_buf, n), CORMP_OK);
+    n = enc_road(t, seq, g_buf);
+    assert_int_equal(cormp_eventlog_write(&g_wr, "CORMP_ROAD", t, g_buf, n), CORMP_OK);
+}
+
+static void test_replay_skips_long_gaps_and_falls_back_on_stale_input(void **state)
+{
+    (void)state;
+    char p[600];
+    path_in(p, sizeof p, "gap.lcmlog");
+    assert_int_equal(cormp_eventlog_create(&g_wr, p), CORMP_OK);
+    /* 1 s of drive, 3 s of silence, 1 s of drive, two hours of silence, 1 s of drive. */
+    const int64_t start[3] = {1000000, 1000000 + 3900000, 1000000 + 3900000 + 7200LL * 1000000};
+    for (int part = 0; part < 3; part++) {
+        for (int k = 0; k < 10; k++) {
+            write_scene(start[part] + k * 100000, part * 10 + k + 1);
+        }
+    }
+    assert_int_equal(cormp_eventlog_finish(&g_wr), CORMP_OK);
+    run_replay(p, NULL);
+    assert_int_equal(g_rep.res.ev.used, 90);
+    /* The 3 s gap is planned cycle by cycle: 29 cycles without new input, of
+     * which those with the ego, objects and road older than their 300 ms
+     * limit (from 1.3 s to 3.8 s: 26 cycles) are stale-input fallbacks. */
+    assert_int_equal(g_rep.res.fallback_cycles, 26);
+    /* The two-hour gap is longer than max_gap_s (60 s): its cycles are skipped. */
+    assert_int_equal(g_rep.res.cycles, 10 + 29 + 10 + 10);
+    assert_int_equal(g_rep.res.cycles + g_rep.res.skipped_cycles, (start[2] - start[0]) / 100000 + 10);
+    assert_int_equal(g_rep.res.valid_cycles + g_rep.res.fallback_cycles, g_rep.res.cycles);
+}
+
 /* ---- determinism ---- */
 
 static long file_bytes(const char *path, uint8_t **data)
@@ -673,6 +708,7 @@ int main(void)
         cmocka_unit_test(test_reader_garbage_between_records),
         cmocka_unit_test(test_replay_accounts_for_every_event),
         cmocka_unit_test(test_replay_empty_and_garbage_log),
+        cmocka_unit_test(test_replay_skips_long_gaps_and_falls_back_on_stale_input),
         cmocka_unit_test(test_replay_twice_gives_identical_bytes),
         cmocka_unit_test(test_scripted_lane_change_left_is_one_cll),
         cmocka_unit_test(test_driver_wobble_on_the_line_is_no_lane_change),

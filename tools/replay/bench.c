@@ -21,6 +21,9 @@
 #include "synth.h"
 
 static cormp_replay_t g_replay;
+static cormp_eventlog_reader_t g_rd;
+static cormp_adapter_t g_ad;
+static cormp_world_t g_world;
 
 static double now_s(void)
 {
@@ -52,6 +55,44 @@ static int run_one(const cormp_replay_opts_t *o, double *secs)
         return -1;
     }
     return 0;
+}
+
+/* The log player's own share: read, decode and validate every event and
+ * build the world at every cycle, without planning. Returns the cycles
+ * with a plannable world. */
+static uint64_t player_only(const char *path, double rate, double *secs, uint64_t *accepted)
+{
+    cormp_adapter_config_t cfg;
+    cormp_adapter_config_default(&cfg);
+    if (cormp_adapter_init(&g_ad, &cfg) != CORMP_OK || cormp_eventlog_open(&g_rd, path) != CORMP_OK) {
+        return 0;
+    }
+    double t_start = now_s();
+    int64_t period = (int64_t)llround(1e6 / rate);
+    cormp_event_t ev;
+    uint64_t cycles = 0;
+    int have = cormp_eventlog_next(&g_rd, &ev);
+    int64_t t = have > 0 ? ev.utime : 0;
+    while (have > 0) {
+        while (have > 0 && ev.utime <= t) {
+            int ch = cormp_adapter_channel_of(&g_ad, ev.channel);
+            if (ch >= 0 && ev.data != NULL) {
+                if (cormp_adapter_handle(&g_ad, ch, ev.data, ev.data_len, t) == CORMP_OK) {
+                    (*accepted)++;
+                }
+            }
+            have = cormp_eventlog_next(&g_rd, &ev);
+        }
+        uint8_t stale = 0;
+        int64_t age[CORMP_N_CHANNELS];
+        if (cormp_adapter_build_world(&g_ad, t, &g_world, &stale, age) == CORMP_OK) {
+            cycles++;
+        }
+        t += period;
+    }
+    *secs = now_s() - t_start;
+    cormp_eventlog_close(&g_rd);
+    return cycles;
 }
 
 int main(int argc, char **argv)
@@ -141,6 +182,21 @@ int main(int argc, char **argv)
                    (unsigned long long)g_replay.res.driver_changes[1],
                    (unsigned long long)g_replay.res.fallback_cycles);
         }
+    }
+    double best = 1e30;
+    uint64_t pc = 0, accepted = 0;
+    for (int k = 0; k < repeat; k++) {
+        double secs = 0.0;
+        accepted = 0;
+        pc = player_only(log_path, rate, &secs, &accepted);
+        if (secs < best) {
+            best = secs;
+        }
+    }
+    if (pc > 0) {
+        printf("player only (read + decode + validate + world, no planning): %llu cycles, %llu events accepted, "
+               "%.0f cycles/s, %.2f us/cycle\n",
+               (unsigned long long)pc, (unsigned long long)accepted, (double)pc / best, best / (double)pc * 1e6);
     }
     if (!keep) {
         const char *names[5] = {"out.lcmlog", "cycles.jsonl", "cycles.csv", "summary.json", "summary.txt"};
