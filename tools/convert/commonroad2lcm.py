@@ -391,13 +391,24 @@ def project(line: np.ndarray, p: np.ndarray):
 # ---------------------------------------------------------------------------------------------
 # The subject's lane over time
 # ---------------------------------------------------------------------------------------------
-def assign_lanelets(road: Road, positions: np.ndarray) -> list[int | None]:
-    """Lanelet per step: the one containing the centre, kept while it still contains it."""
+def assign_lanelets(road: Road, positions: np.ndarray, yaws: np.ndarray | None = None) -> list[int | None]:
+    """Lanelet per step: one that contains the centre and runs the vehicle's way (within 0.6 rad),
+    kept while it still does, so a vehicle on a boundary does not flicker; among overlapping
+    lanelets (intersections) the one nearest in offset and heading."""
     cands = road.net.find_lanelet_by_position([np.asarray(p) for p in positions])
     out: list[int | None] = []
     prev = None
+
+    def fit(x, k):
+        off, hd, _ = project(road.centre[x], positions[k])
+        dh = abs(float(wrap(yaws[k] - hd))) if yaws is not None else 0.0
+        return off, dh
+
     for k, c in enumerate(cands):
         c = [x for x in c if x in road.ll]
+        if yaws is not None and len(c) > 1:
+            along = [x for x in c if fit(x, k)[1] < 0.6]
+            c = along or c
         if prev is not None and prev in c:
             cur = prev
         elif not c:
@@ -405,8 +416,10 @@ def assign_lanelets(road: Road, positions: np.ndarray) -> list[int | None]:
         else:
             succ = [x for x in c if prev is not None and road.relation(prev, x) in ("same", "succ")]
             pool = succ or c
-            cur = min(pool, key=lambda x: (abs(project(road.centre[x], positions[k])[0]), x)) \
-                if len(pool) > 1 else pool[0]
+            if len(pool) > 1:
+                cur = min(pool, key=lambda x: (abs(fit(x, k)[0]) + 5.0 * fit(x, k)[1], x))
+            else:
+                cur = pool[0]
         out.append(cur)
         prev = cur
     # leading None (vehicle starts off the map): take the first known lanelet
@@ -542,7 +555,7 @@ class Converter:
 
     def lanes_of(self, ego_id: int):
         tr = self.tracks[ego_id]
-        raw = assign_lanelets(self.road, tr.pos)
+        raw = assign_lanelets(self.road, tr.pos, tr.yaw)
         return raw, filter_lane_changes(self.road, raw, self.dt, tr.pos)
 
     def convert(self, ego_id: int, out_path: str) -> dict:

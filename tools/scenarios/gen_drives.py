@@ -11,7 +11,7 @@ highway: a straight 4-lane motorway (a 2 km ring, so the traffic never thins out
   change, 8 s between changes). The recorded driver (the ego) is one of them, with a higher desired
   speed, so it overtakes and changes lanes a few times.
 urban: a 2-lane street (50 km/h) with an oncoming lane, a traffic light that is red for the first
-  14 s and then green, and a crosswalk that a pedestrian crosses after the lead car has passed;
+  17 s and then green, and a crosswalk that a pedestrian crosses after the lead car has passed;
   the ego stops at the light behind the lead car, then yields to the pedestrian.
 
 Physics runs at 10 Hz; the perception is recorded at --rate Hz (default 5 Hz, which keeps both shipped
@@ -329,7 +329,7 @@ def gen_highway(out, seconds=120.0, rate=5.0, vehicles=60, seed=1, warmup=60.0, 
 # ---------------------------------------------------------------------------------------------
 # Urban
 # ---------------------------------------------------------------------------------------------
-def gen_urban(out, seconds=40.0, rate=5.0, seed=1, green_at=14.0):
+def gen_urban(out, seconds=40.0, rate=5.0, seed=1, green_at=17.0):
     rng = np.random.default_rng(seed)
     W, LIMIT = 3.3, 50 / 3.6
     STOP_X, CW_NEAR, CW_FAR = 120.0, 230.0, 234.0

@@ -1,4 +1,4 @@
-#!/tmp/data-venv/v/bin/python
+#!/usr/bin/env python3
 """A stand-in for cormp-replay in the tools' tests: reads a log and writes summary.json and
 cycles.jsonl in the agreed formats, with the driver's lane changes detected as cormp-replay defines
 them (the rel-0 lane id becomes the id the +1 lane (left) or -1 lane (right) had one step before)
