@@ -216,6 +216,39 @@ static void test_reader_garbage_between_records(void **state)
     assert_int_equal(g_rd.st.truncated, 0);
 }
 
+static void test_reader_corrupt_length_does_not_swallow_records(void **state)
+{
+    (void)state;
+    char p[600];
+    path_in(p, sizeof p, "badlen.lcmlog");
+    assert_int_equal(cormp_eventlog_create(&g_wr, p), CORMP_OK);
+    for (int i = 0; i < 5; i++) {
+        write_ego(1000000 + i * 100000, i + 1);
+    }
+    assert_int_equal(cormp_eventlog_finish(&g_wr), CORMP_OK);
+    /* Set the data length of the second record to 100000 (inside the sane range). */
+    uint8_t *d = NULL;
+    FILE *f = fopen(p, "rb");
+    assert_non_null(f);
+    size_t len = fread(g_buf, 1, sizeof g_buf, f);
+    fclose(f);
+    size_t rec = len / 5;
+    d = g_buf + rec;
+    assert_int_equal(d[0], 0xED);
+    d[24] = 0x00;
+    d[25] = 0x01;
+    d[26] = 0x86;
+    d[27] = 0xA0;
+    f = fopen(p, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(g_buf, 1, len, f), len);
+    fclose(f);
+    assert_int_equal(read_all(p), 4);
+    assert_int_equal(g_rd.st.garbage_bytes, rec);
+    assert_int_equal(g_rd.st.truncated, 0);
+    assert_int_equal(g_rd.st.resyncs, 1);
+}
+
 /* ---- replay accounting ---- */
 
 static void run_replay(const char *log, const char *out_dir)
@@ -706,6 +739,7 @@ int main(void)
         cmocka_unit_test(test_reader_valid_log),
         cmocka_unit_test(test_reader_truncated_log),
         cmocka_unit_test(test_reader_garbage_between_records),
+        cmocka_unit_test(test_reader_corrupt_length_does_not_swallow_records),
         cmocka_unit_test(test_replay_accounts_for_every_event),
         cmocka_unit_test(test_replay_empty_and_garbage_log),
         cmocka_unit_test(test_replay_skips_long_gaps_and_falls_back_on_stale_input),

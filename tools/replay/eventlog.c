@@ -115,6 +115,40 @@ static void skip_garbage(cormp_eventlog_reader_t *rd, size_t first_skip)
     consume(rd, i);
 }
 
+/* Offset (>= from) of a plausible record header (sync word, sane lengths,
+ * a printable channel name) in the buffered bytes [from, to) after io_pos,
+ * or 0 if there is none. Used to tell a record from a header whose length
+ * field is corrupt: real data holds such a header with a probability of
+ * about 2^-60 per byte. */
+static size_t find_embedded(const cormp_eventlog_reader_t *rd, size_t from, size_t to)
+{
+    const uint8_t *p = rd->io + rd->io_pos;
+    size_t avail = rd->io_len - rd->io_pos;
+    if (to > avail) {
+        to = avail;
+    }
+    for (size_t i = from; i + CORMP_EVENTLOG_HEADER_BYTES <= to; i++) {
+        if (p[i] != 0xED || be32(p + i) != CORMP_EVENTLOG_SYNC) {
+            continue;
+        }
+        int32_t chlen = (int32_t)be32(p + i + 20);
+        int32_t dlen = (int32_t)be32(p + i + 24);
+        if (chlen <= 0 || chlen > CORMP_EVENTLOG_CHANNEL_MAX || dlen < 0 || dlen > CORMP_EVENTLOG_DATA_SANE ||
+            i + CORMP_EVENTLOG_HEADER_BYTES + (size_t)chlen > avail) {
+            continue;
+        }
+        int printable = 1;
+        for (int32_t k = 0; k < chlen && printable; k++) {
+            uint8_t c = p[i + CORMP_EVENTLOG_HEADER_BYTES + (size_t)k];
+            printable = c > 0x20 && c < 0x7f;
+        }
+        if (printable) {
+            return i;
+        }
+    }
+    return 0;
+}
+
 int cormp_eventlog_next(cormp_eventlog_reader_t *rd, cormp_event_t *ev)
 {
     if (rd == NULL || ev == NULL || rd->fp == NULL) {
@@ -167,13 +201,32 @@ int cormp_eventlog_next(cormp_eventlog_reader_t *rd, cormp_event_t *ev)
         size_t head = (size_t)CORMP_EVENTLOG_HEADER_BYTES + (size_t)chlen;
         uint8_t oversize = dlen > CORMP_EVENTLOG_DATA_MAX;
         size_t need = head + (oversize ? 0u : (size_t)dlen);
-        avail = ensure(rd, need);
+        /* Also look 4 bytes past the record: the next sync word (or the end). */
+        avail = ensure(rd, oversize ? sizeof rd->io : need + 4);
         if (avail < 0) {
             return CORMP_ERR_IO;
         }
-        if ((size_t)avail < need) {
+        size_t got = (size_t)avail;
+        size_t scan_to = oversize ? got : (got < need ? got : need);
+        int followed = !oversize && (got == need || (got >= need + 4 && be32(rd->io + rd->io_pos + need) ==
+                                                                           CORMP_EVENTLOG_SYNC) ||
+                                     (got > need && got < need + 4 && rd->eof));
+        if (!followed) {
+            size_t off = find_embedded(rd, CORMP_EVENTLOG_HEADER_BYTES, scan_to);
+            if (off > 0) {
+                /* A corrupt length field: the header is garbage, the embedded record is next. */
+                if (!in_garbage) {
+                    rd->st.resyncs++;
+                    in_garbage = 1;
+                }
+                rd->st.garbage_bytes += off;
+                consume(rd, off);
+                continue;
+            }
+        }
+        if (got < need) {
             rd->st.truncated++;
-            consume(rd, (size_t)avail);
+            consume(rd, got);
             return 0;
         }
         h = rd->io + rd->io_pos;

@@ -10,7 +10,11 @@
  * bytes skipped that way are counted, a record cut off by the end of the file
  * is counted as truncated, a record whose data does not fit the data buffer is
  * skipped whole and reported as oversize (it is still an event: the caller
- * decides how to count it), and utimes going backwards are counted.
+ * decides how to count it), and utimes going backwards are counted. A
+ * record that is not followed by a sync word (or the end of the file) and
+ * holds a plausible record header inside its announced data is taken for a
+ * header with a corrupt length: it is skipped as garbage up to that header,
+ * so one damaged length field does not swallow the records after it.
  */
 #ifndef CORMP_REPLAY_EVENTLOG_H
 #define CORMP_REPLAY_EVENTLOG_H
