@@ -93,12 +93,13 @@ def plot_lateral(cycles, out: Path, title: str):
     rows = lateral_rows(cycles)
     order = ["driver", "cormp", "mobil", "sm1", "utility"]
     fig, ax = plt.subplots(figsize=(11, 3.4))
+    min_w = 0.004 * (t[-1] + dt - t[0])  # a one-cycle decision stays visible on a long drive
     for k, name in enumerate(order):
         y = len(order) - 1 - k
         ax.broken_barh([(t[0], t[-1] + dt - t[0])], (y - 0.35, 0.7), facecolors="#eeeeee")
         for val, start, dur in runs(t, rows[name], dt):
             if val in LAT_COLOURS:
-                ax.broken_barh([(start, dur)], (y - 0.35, 0.7), facecolors=LAT_COLOURS[val])
+                ax.broken_barh([(start, max(dur, min_w))], (y - 0.35, 0.7), facecolors=LAT_COLOURS[val])
     # the driver's lane changes (rel-0 lane id change) as vertical lines
     for a, b in zip(cycles, cycles[1:]):
         if a.get("ego_lane_id") != b.get("ego_lane_id"):
