@@ -79,43 +79,44 @@ static double follow_accel(const cormp_params_t *p, double v, double gap, double
     return a;
 }
 
+typedef struct {
+    const cormp_lane_t *l0, *lt;
+    double off0, D;
+    double m0; /* slope of the ego's heading relative to its lane, tan(heading_rad) */
+} path_t;
+
 static double beta(double u)
 {
     return u * u * (3.0 - 2.0 * u);
 }
 
-/* Lateral position and lateral acceleration factor of the path at s. */
-static double path_y(const cormp_lane_t *l0, const cormp_lane_t *lt, double off0, double D, double s)
+/* Lateral position of the path at s: the smoothstep blend plus the Hermite
+ * term m0 D u (1 - u)^2 that starts the path along the ego's present heading
+ * (so a change in progress continues smoothly when it is planned again). */
+static double path_y(const path_t *pa, double s)
 {
-    double u = cormp_clamp(s / D, 0.0, 1.0);
+    double u = cormp_clamp(s / pa->D, 0.0, 1.0);
     double b = beta(u);
-    double y0 = cormp_lane_y(l0, s);
-    return y0 + (1.0 - b) * off0 + b * (cormp_lane_y(lt, s) - y0);
+    double y0 = cormp_lane_y(pa->l0, s);
+    return y0 + (1.0 - b) * pa->off0 + b * (cormp_lane_y(pa->lt, s) - y0) + pa->m0 * pa->D * u * (1.0 - u) * (1.0 - u);
 }
 
-static double path_ddy(const cormp_lane_t *l0, const cormp_lane_t *lt, double off0, double D, double s)
+static double path_ddy(const path_t *pa, double s)
 {
+    double D = pa->D;
     double u = cormp_clamp(s / D, 0.0, 1.0);
     double b = beta(u);
     double bdd = (u < 1.0) ? (6.0 - 12.0 * u) / (D * D) : 0.0;
-    double dlt = cormp_lane_y(lt, s) - cormp_lane_y(l0, s);
-    return (1.0 - b) * cormp_lane_ddy(l0, s) + b * cormp_lane_ddy(lt, s) + (dlt - off0) * bdd;
+    double hdd = (u < 1.0) ? pa->m0 * (6.0 * u - 4.0) / D : 0.0;
+    double dlt = cormp_lane_y(pa->lt, s) - cormp_lane_y(pa->l0, s);
+    return (1.0 - b) * cormp_lane_ddy(pa->l0, s) + b * cormp_lane_ddy(pa->lt, s) + (dlt - pa->off0) * bdd + hdd;
 }
 
-typedef struct {
-    const cormp_lane_t *l0, *lt;
-    double off0, D;
-} path_t;
-
-static void fill_path(const cormp_world_t *w, const cormp_scene_t *sc, int target, double D, cormp_traj_t *tr,
-                      int n)
+static void fill_path(const path_t *pa, cormp_traj_t *tr, int n)
 {
-    const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
-    const cormp_lane_t *lt = &w->lane[target];
-    double off0 = -cormp_lane_y(l0, 0.0);
     int k;
     for (k = 0; k < n; k++) {
-        tr->y[k] = path_y(l0, lt, off0, D, tr->s[k]);
+        tr->y[k] = path_y(pa, tr->s[k]);
     }
 }
 
@@ -165,7 +166,7 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         }
         g = dx - pr->hx - hx_e;
         if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
-            double y_meet = path_y(path->l0, path->lt, path->off0, path->D, s + cormp_max(g, 0.0));
+            double y_meet = path_y(path, s + cormp_max(g, 0.0));
             if (fabs(pr->y[k] - y_meet) >= pr->hy + hy_e) {
                 continue;
             }
@@ -298,7 +299,7 @@ static double stop_point(const cormp_params_t *p, const cormp_world_t *w, const 
 }
 
 int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
-                           int target_lane)
+                           int target_lane, double t_lat_s)
 {
     cormp_traj_t *tr = &sc->traj[m];
     int n = (int)sc->n_samples, k, nc;
@@ -317,16 +318,16 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     pf.cap = cormp_min(l0->speed_limit_mps, lt->speed_limit_mps);
 
     /* First path estimate from the present speed, to find the leads. */
-    D = cormp_max(1.0, v0 * p->lc_duration_s);
-    for (k = 0; k < n; k++) {
-        tr->s[k] = v0 * (double)k * p->dt_s;
-    }
-    fill_path(w, sc, target_lane, D, tr, n);
-    nc = lead_candidates(p, w, sc, tr, n, idx);
     path.l0 = l0;
     path.lt = lt;
     path.off0 = -cormp_lane_y(l0, 0.0);
-    path.D = D;
+    path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    path.D = cormp_max(1.0, v0 * t_lat_s);
+    for (k = 0; k < n; k++) {
+        tr->s[k] = v0 * (double)k * p->dt_s;
+    }
+    fill_path(&path, tr, n);
+    nc = lead_candidates(p, w, sc, tr, n, idx);
 
     if (m == CORMP_M_KLD) {
         double gap = 0.0, vl = 0.0;
@@ -380,25 +381,25 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
 
     /* Transition distance from the profile (extended at the end speed). */
     {
-        double tl = p->lc_duration_s / p->dt_s;
+        double tl = t_lat_s / p->dt_s;
         int kl = (int)floor(tl);
         if (kl < n - 1) {
             double f = tl - (double)kl;
             D = tr->s[kl] + f * (tr->s[kl + 1] - tr->s[kl]);
         } else {
-            D = tr->s[n - 1] + tr->v[n - 1] * (p->lc_duration_s - T);
+            D = tr->s[n - 1] + tr->v[n - 1] * (t_lat_s - T);
         }
         D = cormp_max(D, 1.0);
     }
     tr->lc_dist_m = D;
-    fill_path(w, sc, target_lane, D, tr, n);
+    path.D = D;
+    fill_path(&path, tr, n);
     {
-        double off0 = -cormp_lane_y(l0, 0.0);
-        double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - off0;
+        double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
         for (k = 0; k < n; k++) {
-            alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(l0, lt, off0, D, tr->s[k])));
+            alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&path, tr->s[k])));
             tr->lane[k] = (int8_t)cormp_lane_at(w, tr->s[k], tr->y[k]);
         }
         tr->a_lat_peak_mps2 = alat;
@@ -554,8 +555,12 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     double ylo = tr->y[0], yhi = tr->y[0], T = (double)(n - 1) * p->dt_s;
     double ttc_min = CORMP_FAR, gap_min = CORMP_FAR, safety = 1.0;
     double margin = cormp_max(p->safe_lat_m, p->inflate_lat_m);
-    const cormp_lane_t *l0 = &w->lane[sc->ego_lane], *lt = &w->lane[tr->target_lane];
-    double off0 = -cormp_lane_y(l0, 0.0);
+    path_t path;
+    path.l0 = &w->lane[sc->ego_lane];
+    path.lt = &w->lane[tr->target_lane];
+    path.off0 = -cormp_lane_y(path.l0, 0.0);
+    path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    path.D = tr->lc_dist_m;
     for (k = 1; k < n; k++) {
         ylo = cormp_min(ylo, tr->y[k]);
         yhi = cormp_max(yhi, tr->y[k]);
@@ -576,7 +581,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             if (dx > 0.0) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
-                double ym = path_y(l0, lt, off0, tr->lc_dist_m, tr->s[k] + cormp_max(lonc, 0.0));
+                double ym = path_y(&path, tr->s[k] + cormp_max(lonc, 0.0));
                 lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
             }
             mu_lat = cormp_clamp((lat_meet - unc) / p->safe_lat_m, 0.0, 1.0);
@@ -646,23 +651,29 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
         tr->target_lane = -1;
         return;
     }
-    (void)cormp_build_trajectory(p, w, sc, m, target);
+    (void)cormp_build_trajectory(p, w, sc, m, target, lat != NULL ? lat->t_lat_s : p->lc_duration_s);
     ev->target_lane_rel = w->lane[target].rel_index;
     ev->target_speed_mps = tr->v[n - 1];
     ev->accel_mps2 = tr->a[0];
     ev->end_s_m = tr->s[n - 1];
     {
-        const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
-        const cormp_lane_t *lt = &w->lane[target];
-        double D = tr->lc_dist_m;
-        double y0 = tr->y[0], y3 = path_y(l0, lt, -cormp_lane_y(l0, 0.0), D, D);
+        path_t pa;
+        double D = tr->lc_dist_m, y3;
+        pa.l0 = &w->lane[sc->ego_lane];
+        pa.lt = &w->lane[target];
+        pa.off0 = -cormp_lane_y(pa.l0, 0.0);
+        pa.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+        pa.D = D;
+        y3 = path_y(&pa, D);
+        /* Bezier form of the path: end points, and inner points along the
+         * end tangents (start: lane slope + heading; end: target lane slope). */
         ev->ctrl_x_m[0] = 0.0;
         ev->ctrl_x_m[1] = D / 3.0;
         ev->ctrl_x_m[2] = 2.0 * D / 3.0;
         ev->ctrl_x_m[3] = D;
-        ev->ctrl_y_m[0] = y0;
-        ev->ctrl_y_m[1] = y0 + cormp_lane_dy(l0, 0.0) * D / 3.0;
-        ev->ctrl_y_m[2] = y3 - cormp_lane_dy(lt, D) * D / 3.0;
+        ev->ctrl_y_m[0] = tr->y[0];
+        ev->ctrl_y_m[1] = tr->y[0] + (cormp_lane_dy(pa.l0, 0.0) + pa.m0) * D / 3.0;
+        ev->ctrl_y_m[2] = y3 - cormp_lane_dy(pa.lt, D) * D / 3.0;
         ev->ctrl_y_m[3] = y3;
     }
     rej = rule_lane(w, sc, m, target, tr);

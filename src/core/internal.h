@@ -47,6 +47,8 @@ typedef struct {
     uint8_t dwell_active;     /* a lateral decision happened less than lc_dwell_s ago */
     int8_t committed;         /* -1 none, else the maneuver held (CLL/CLR), or CORMP_M_KLS when
                                  the ego is crossing/centring (all lateral options held) */
+    double t_lat_s;           /* duration of the lateral transition planned this cycle: lc_duration_s,
+                                 or what is left of a committed change (at least lc_duration_s / 3) */
 } cormp_lat_ctx_t;
 
 void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
@@ -54,14 +56,14 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
 /* Build the longitudinal profile and the path of maneuver m into sc->traj[m].
  * Returns 0, or a cormp_reject_t found while building (NO_LANE, DYNAMICS). */
 int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
-                           int target_lane);
+                           int target_lane, double t_lat_s);
 /* RSS minimum safe longitudinal distance, rear vehicle at v_rear, front at v_front. */
 double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front);
 
 /* ---- phase 3: evaluation (evaluation.c) ---- */
 double cormp_mu_linear_down(double x, double full, double zero); /* 1 at <= full, 0 at >= zero */
 double cormp_mu_comfort(const cormp_params_t *p, double a_lon_peak, double a_lat_peak);
-double cormp_mu_objective(double dist_m, double v_limit, double horizon_s, double v_sustain);
+double cormp_mu_objective(double dist_m, double v_end, double v_pot, double v_limit, double horizon_s);
 double cormp_mu_apriori(const cormp_params_t *p, double lateral_dist_m, double lane_width_m, int urgent);
 double cormp_mu_energy(const cormp_params_t *p, double v_start, double v_end, double v_limit);
 double cormp_mu_crowd(const cormp_params_t *p, double weighted_count);

@@ -175,6 +175,11 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
             lat->committed = CORMP_M_KLS;
         }
     }
+    lat->t_lat_s = ctx->params.lc_duration_s;
+    if (ctx->lat_mode == CORMP_LAT_CHANGING) {
+        double left = ctx->params.lc_duration_s - (double)(now_us - ctx->lc_start_us) * 1e-6;
+        lat->t_lat_s = cormp_max(left, ctx->params.lc_duration_s / 3.0);
+    }
     lat->dwell_active = (uint8_t)(ctx->has_lateral &&
                                   (double)(now_us - ctx->last_lateral_us) < ctx->params.lc_dwell_s * 1e6);
 }

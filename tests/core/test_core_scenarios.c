@@ -1,0 +1,354 @@
+/*
+ * The paper's simulated situations and other multi-cycle behaviour, closed
+ * loop: a small world stepper (road_sim.c) moves the objects at constant
+ * velocity and the ego along the decision of each cycle.
+ * Set CORMP_TEST_VERBOSE=1 to print the explanation of every cycle.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cormp/cormp.h"
+#include "road_sim.h"
+
+static cormp_ctx_t ctx;
+static cormp_ctx_t ctx2;
+static sim_t sim;
+static cormp_world_t world;
+static cormp_output_t out;
+static cormp_output_t out2;
+
+static int verbose(void)
+{
+    const char *v = getenv("CORMP_TEST_VERBOSE");
+    return v != NULL && v[0] == '1';
+}
+
+static void start(int profile)
+{
+    cormp_params_t p;
+    cormp_params_default(&p);
+    p.profile = (uint8_t)profile;
+    assert_int_equal(cormp_init(&ctx, &p), CORMP_OK);
+}
+
+/* One closed-loop cycle; returns the decision. */
+static int cycle(void)
+{
+    cormp_status_t st;
+    sim_to_world(&sim, &world);
+    st = cormp_step(&ctx, &world, sim.now_us, &out);
+    assert_int_equal(st, CORMP_OK);
+    if (verbose()) {
+        char buf[600];
+        (void)cormp_explain(&out, buf, (int)sizeof buf);
+        int m;
+        printf("t=%5.1f X=%6.1f Y=%5.2f v=%5.2f | %s\n   V:", (double)sim.now_us * 1e-6, sim.X, sim.Y, sim.v, buf);
+        for (m = 0; m < CORMP_N_MANEUVERS; m++) {
+            const cormp_eval_t *e = &out.eval[m];
+            printf(" %s=%.3f[%.2f %.2f %.2f %.2f %.2f %.2f]", cormp_maneuver_str(m), e->value, e->mu[0], e->mu[1],
+                   e->mu[2], e->mu[3], e->mu[4], e->mu[5]);
+        }
+        printf("\n");
+    }
+    sim_advance(&sim, &out);
+    return out.maneuver;
+}
+
+static void add_obj(uint32_t id, uint8_t cls, double X, double Y, double vx, double vy)
+{
+    sim_obj_t *o = &sim.obj[sim.n_obj++];
+    memset(o, 0, sizeof *o);
+    o->id = id;
+    o->cls = cls;
+    o->X = X;
+    o->Y = Y;
+    o->vx = vx;
+    o->vy = vy;
+    o->length = cls == CORMP_CLASS_PEDESTRIAN ? 0.6 : 4.6;
+    o->width = cls == CORMP_CLASS_PEDESTRIAN ? 0.6 : 1.9;
+}
+
+/* Paper, Fig. 4 top left: a static object in the middle of the right lane of
+ * a two-lane road. */
+static void static_obstacle_in_right_lane_cormp_changes_left_passes_and_returns_right(void **state)
+{
+    int i, changed_left = 0, returned_right = 0, fallbacks = 0;
+    double min_clear = 1e9, Y_at_pass = -1.0;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 2, 15.0);
+    sim.v = 15.0;
+    add_obj(1, CORMP_CLASS_STATIC, 150.0, 0.0, 0.0, 0.0);
+    for (i = 0; i < 400; i++) {
+        int m = cycle();
+        if (m == CORMP_M_CLL && sim.X < 150.0) {
+            changed_left = 1;
+        }
+        if (m == CORMP_M_CLR && sim.X > 150.0 && changed_left) {
+            returned_right = 1;
+        }
+        if (out.fallback != CORMP_FB_NONE) {
+            fallbacks++;
+        }
+        if (Y_at_pass < 0.0 && sim.X >= 150.0) {
+            Y_at_pass = sim.Y;
+        }
+        min_clear = fmin(min_clear, sim_min_clearance(&sim));
+    }
+    assert_true(changed_left);
+    assert_true(Y_at_pass > 0.75 * SIM_LANE_W); /* passed it in the left lane */
+    assert_true(returned_right);
+    assert_true(fabs(sim.Y) < 0.5);             /* back in the right lane */
+    assert_true(sim.X > 150.0 + 200.0);         /* and it kept going */
+    assert_true(min_clear > 0.5);
+    assert_int_equal(fallbacks, 0);
+}
+
+/* Paper, Fig. 4 top right: a red light; the ego stops before the stop line and
+ * starts again on green. */
+static void red_light_ego_stops_before_the_line_and_starts_on_green(void **state)
+{
+    int i, stopped = 0, crossed_on_red = 0, crossed_after = 0;
+    double front_at_stop = 0.0;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 1, 14.0);
+    sim.v = 12.0;
+    sim.n_light = 1;
+    sim.light[0].X_line = 100.0;
+    sim.light[0].lane = 0;
+    sim.light[0].state = CORMP_LIGHT_RED;
+    for (i = 0; i < 400; i++) {
+        double front_before = sim.X + 0.5 * sim.length;
+        if (i == 200) {
+            sim.light[0].state = CORMP_LIGHT_GREEN; /* t = 20 s */
+        }
+        (void)cycle();
+        assert_int_equal(out.fallback, CORMP_FB_NONE);
+        if (sim.light[0].state == CORMP_LIGHT_RED) {
+            if (sim.X + 0.5 * sim.length > 100.0) {
+                crossed_on_red = 1;
+            }
+            if (sim.v < 0.05 && !stopped) {
+                stopped = 1;
+                front_at_stop = sim.X + 0.5 * sim.length;
+            }
+        } else if (front_before <= 100.0 && sim.X + 0.5 * sim.length > 100.0) {
+            crossed_after = 1;
+        }
+    }
+    assert_false(crossed_on_red);
+    assert_true(stopped);
+    assert_true(front_at_stop <= 100.0);
+    assert_true(front_at_stop > 100.0 - 8.0); /* at the line, not far before it */
+    assert_true(crossed_after);
+    assert_true(sim.v > 10.0);
+}
+
+/* Paper, Fig. 4 bottom left: a slower lead vehicle; the ego matches its speed
+ * and keeps at least the configured time gap, without collision. */
+static void slower_lead_ego_matches_its_speed_and_keeps_the_time_gap(void **state)
+{
+    int i;
+    double min_clear = 1e9, min_tgap = 1e9, vl = 0.0;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 1, 20.0);
+    sim.v = 18.0;
+    add_obj(7, CORMP_CLASS_CAR, 80.0, 0.0, 10.0, 0.0);
+    for (i = 0; i < 600; i++) {
+        (void)cycle();
+        assert_int_equal(out.fallback, CORMP_FB_NONE);
+        min_clear = fmin(min_clear, sim_min_clearance(&sim));
+        if (i >= 400) {
+            double gap = sim_gap_ahead(&sim, &vl);
+            min_tgap = fmin(min_tgap, gap / sim.v);
+            assert_true(fabs(sim.v - 10.0) < 0.3);
+        }
+    }
+    assert_true(min_clear > 1.0);
+    assert_true(min_tgap >= 1.5);
+}
+
+/* Paper, Fig. 4 bottom right: a pedestrian on a crosswalk; the ego stops
+ * before it and goes once it is clear. */
+static void pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear(void **state)
+{
+    int i, stopped = 0, entered_while_occupied = 0, passed = 0;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 2, 14.0);
+    sim.v = 10.0;
+    sim.n_cw = 1;
+    sim.cw[0].x_near_m = 60.0;
+    sim.cw[0].x_far_m = 64.0;
+    sim.cw[0].y_right_m = -1.75;
+    sim.cw[0].y_left_m = 5.25;
+    add_obj(3, CORMP_CLASS_PEDESTRIAN, 62.0, -1.0, 0.0, 0.5);
+    for (i = 0; i < 400; i++) {
+        const sim_obj_t *ped = &sim.obj[0];
+        int occupied = ped->Y > -1.75 - 1.0 && ped->Y < 5.25 + 1.0;
+        (void)cycle();
+        assert_int_equal(out.fallback, CORMP_FB_NONE);
+        if (occupied && sim.X + 0.5 * sim.length > 60.0 && sim.X - 0.5 * sim.length < 64.0) {
+            entered_while_occupied = 1;
+        }
+        if (occupied && sim.v < 0.05) {
+            stopped = 1;
+        }
+        if (sim.X - 0.5 * sim.length > 64.0) {
+            passed = 1;
+        }
+        assert_true(sim_min_clearance(&sim) > 0.5);
+    }
+    assert_false(entered_while_occupied);
+    assert_true(stopped);
+    assert_true(passed);
+}
+
+/* A solid line blocks the lane change that a dashed line allows. */
+static void solid_line_blocks_the_lane_change_a_dashed_line_allows(void **state)
+{
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 2, 15.0);
+    sim.v = 15.0;
+    add_obj(1, CORMP_CLASS_STATIC, 110.0, 0.0, 0.0, 0.0);
+    (void)cycle();
+    assert_true(out.eval[CORMP_M_CLL].feasible);
+    assert_int_equal(out.maneuver, CORMP_M_CLL);
+
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 2, 15.0);
+    sim.v = 15.0;
+    sim.mark_between[0] = CORMP_MARK_SOLID;
+    add_obj(1, CORMP_CLASS_STATIC, 110.0, 0.0, 0.0, 0.0);
+    (void)cycle();
+    assert_false(out.eval[CORMP_M_CLL].feasible);
+    assert_int_equal(out.eval[CORMP_M_CLL].reject, CORMP_REJ_SOLID_LINE);
+    assert_int_not_equal(out.maneuver, CORMP_M_CLL);
+}
+
+/* Three lanes, mixed traffic, lanes with different limits: the ego never
+ * drives above the limit of the lane it is in. */
+static void busy_three_lane_road_speed_limit_never_exceeded(void **state)
+{
+    int i;
+    (void)state;
+    start(CORMP_PROFILE_AGGRESSIVE);
+    sim_init(&sim, 3, 25.0);
+    sim.limit_mps[0] = 22.0;
+    sim.limit_mps[2] = 30.0;
+    sim.v = 20.0;
+    add_obj(1, CORMP_CLASS_CAR, 60.0, 0.0, 14.0, 0.0);
+    add_obj(2, CORMP_CLASS_TRUCK, 200.0, 0.0, 12.0, 0.0);
+    add_obj(3, CORMP_CLASS_CAR, 30.0, 3.5, 19.0, 0.0);
+    add_obj(4, CORMP_CLASS_CAR, -40.0, 7.0, 28.0, 0.0);
+    add_obj(5, CORMP_CLASS_CAR, 400.0, 3.5, 16.0, 0.0);
+    for (i = 0; i < 900; i++) {
+        int l;
+        (void)cycle();
+        l = sim_ego_lane(&sim);
+        assert_true(sim.v <= sim.limit_mps[l] + 1e-6);
+        assert_true(sim_min_clearance(&sim) > 0.0);
+    }
+}
+
+/* Closing in at 20 m/s on a lead doing 10 m/s, 100 m ahead on a two-lane
+ * road limited to 25 m/s: the Aggressive profile (objective first) overtakes,
+ * Regular (safety, comfort, then objective) slows down and follows. */
+static int run_slow_lead(int profile)
+{
+    int i, went_left = 0;
+    start(profile);
+    sim_init(&sim, 2, 25.0);
+    sim.v = 20.0;
+    add_obj(9, CORMP_CLASS_CAR, 100.0, 0.0, 10.0, 0.0);
+    for (i = 0; i < 200; i++) {
+        int m = cycle();
+        if (m == CORMP_M_CLL) {
+            went_left = 1;
+        }
+        assert_true(sim_min_clearance(&sim) > 0.5);
+    }
+    return went_left;
+}
+
+static void slower_lead_aggressive_overtakes_where_regular_follows(void **state)
+{
+    (void)state;
+    assert_false(run_slow_lead(CORMP_PROFILE_REGULAR));
+    assert_true(run_slow_lead(CORMP_PROFILE_AGGRESSIVE));
+    assert_true(sim.X > sim.obj[0].X); /* aggressive is ahead of the lead at the end */
+}
+
+/* Two contexts fed the same inputs give byte-identical outputs. */
+static void identical_input_twice_gives_identical_output_bytes(void **state)
+{
+    cormp_params_t p;
+    int i;
+    (void)state;
+    cormp_params_default(&p);
+    assert_int_equal(cormp_init(&ctx, &p), CORMP_OK);
+    assert_int_equal(cormp_init(&ctx2, &p), CORMP_OK);
+    sim_init(&sim, 3, 20.0);
+    sim.v = 17.0;
+    add_obj(1, CORMP_CLASS_STATIC, 120.0, 0.0, 0.0, 0.0);
+    add_obj(2, CORMP_CLASS_CAR, 10.0, 3.5, 15.0, 0.2);
+    add_obj(3, CORMP_CLASS_PEDESTRIAN, 80.0, 9.0, 0.0, -0.5);
+    for (i = 0; i < 150; i++) {
+        sim_to_world(&sim, &world);
+        memset(&out, 0xA5, sizeof out);
+        memset(&out2, 0x5A, sizeof out2);
+        assert_int_equal(cormp_step(&ctx, &world, sim.now_us, &out), CORMP_OK);
+        assert_int_equal(cormp_step(&ctx2, &world, sim.now_us, &out2), CORMP_OK);
+        assert_memory_equal(&out, &out2, sizeof out);
+        sim_advance(&sim, &out);
+    }
+    assert_memory_equal(&ctx, &ctx2, sizeof ctx);
+}
+
+/* A profile switch takes effect on the next cycle. */
+static void profile_switch_takes_effect_next_cycle(void **state)
+{
+    cormp_params_t p;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 1, 20.0);
+    sim.v = 15.0;
+    (void)cycle();
+    assert_int_equal(out.profile, CORMP_PROFILE_REGULAR);
+    cormp_params_default(&p);
+    p.profile = CORMP_PROFILE_FUEL_EFFICIENT;
+    assert_int_equal(cormp_set_params(&ctx, &p), CORMP_OK);
+    (void)cycle();
+    assert_int_equal(out.profile, CORMP_PROFILE_FUEL_EFFICIENT);
+    assert_true(fabs(out.weights[CORMP_R_ENERGY] - 0.4083) < 1e-4);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(static_obstacle_in_right_lane_cormp_changes_left_passes_and_returns_right),
+        cmocka_unit_test(red_light_ego_stops_before_the_line_and_starts_on_green),
+        cmocka_unit_test(slower_lead_ego_matches_its_speed_and_keeps_the_time_gap),
+        cmocka_unit_test(pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear),
+        cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
+        cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
+        cmocka_unit_test(slower_lead_aggressive_overtakes_where_regular_follows),
+        cmocka_unit_test(identical_input_twice_gives_identical_output_bytes),
+        cmocka_unit_test(profile_switch_takes_effect_next_cycle),
+    };
+    if (getenv("CORMP_TEST_FILTER") != NULL) {
+        cmocka_set_test_filter(getenv("CORMP_TEST_FILTER"));
+    }
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
