@@ -22,3 +22,12 @@ if(NOT CORMP_SANITIZE)
   add_test(NAME daemon_alloc_udpm COMMAND test_daemon_alloc "udpm://239.255.76.67:7812?ttl=0")
   set_tests_properties(daemon_alloc_udpm PROPERTIES LABELS udpm TIMEOUT 60)
 endif()
+
+# End to end with the real binary over udpm; a test-specific port, ttl=0.
+add_executable(test_daemon_e2e test_e2e.c)
+target_link_libraries(test_daemon_e2e PRIVATE cormp_lcm cormp_testmsg PkgConfig::CMOCKA ${LCM_LIBRARY}
+                      cormp_warnings)
+# recv_buf_size: the default kernel buffer (208 KiB) overflows under the burst.
+add_test(NAME daemon_e2e_udpm COMMAND test_daemon_e2e $<TARGET_FILE:cormpd>
+         "udpm://239.255.76.67:7813?ttl=0&recv_buf_size=4194304")
+set_tests_properties(daemon_e2e_udpm PROPERTIES LABELS udpm TIMEOUT 90)

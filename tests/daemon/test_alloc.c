@@ -21,6 +21,7 @@
 #include <pthread.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "adapter.h"
 #include "daemon.h"
@@ -120,12 +121,17 @@ static void pub(int ch, int len)
     assert_int_equal(r, 0);
 }
 
+/* Let the loopback deliver what was just published (udpm is asynchronous). */
 static void settle(void)
 {
     struct pollfd pfd;
+    struct timespec ts = {0, 2000000};
     pfd.fd = lcm_get_fileno(d.lcm);
     pfd.events = POLLIN;
     (void)poll(&pfd, 1, 50);
+    if (strncmp(g_url, "memq", 4) != 0) {
+        nanosleep(&ts, NULL);
+    }
 }
 
 static void test_cycles_do_not_allocate(void **state)

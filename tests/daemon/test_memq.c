@@ -38,6 +38,7 @@ static cormp_maneuver_msg_t rx_man[MAX_RX];
 static int n_man;
 static cormp_status_msg_t rx_st[MAX_RX];
 static int n_st;
+static uint64_t g_published; /* input messages this test published */
 
 static void on_maneuver(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
@@ -69,6 +70,7 @@ static int setup(void **state)
     assert_non_null(lcm_subscribe(d.lcm, cfg.adapter.out_status, on_status, NULL));
     n_man = 0;
     n_st = 0;
+    g_published = 0;
     return 0;
 }
 
@@ -82,6 +84,17 @@ static int teardown(void **state)
 static void pub(cormp_channel_t ch, int len)
 {
     assert_int_equal(lcm_publish(d.lcm, cfg.adapter.name[ch], buf, (unsigned)len), 0);
+    g_published++;
+}
+
+static uint64_t inputs_received(void)
+{
+    uint64_t n = 0;
+    int ch;
+    for (ch = 0; ch < CORMP_N_CHANNELS; ch++) {
+        n += d.ad.ch[ch].received;
+    }
+    return n;
 }
 
 static void pub_scene(int64_t t, int64_t seq, int with_objects)
@@ -96,25 +109,43 @@ static void pub_scene(int64_t t, int64_t seq, int with_objects)
     }
 }
 
-/* Wait until the daemon's LCM has something for us (udpm is asynchronous;
- * memq delivers at once). */
-static void settle(void)
+/* Hand pending messages to the handlers until done() (memq delivers at
+ * once; udpm is asynchronous, so wait for the loopback, at most 2 s). */
+static void deliver_until(int64_t t, int (*done)(void))
 {
     struct pollfd pfd;
+    int i;
     pfd.fd = lcm_get_fileno(d.lcm);
     pfd.events = POLLIN;
-    (void)poll(&pfd, 1, 200);
+    for (i = 0; i < 200 && !done(); i++) {
+        (void)poll(&pfd, 1, 10);
+        (void)cormpd_drain(&d, t);
+    }
 }
 
-/* One daemon cycle at t, then deliver what it published to our handlers. */
+static int g_want_man, g_want_st;
+static int all_inputs_in(void)
+{
+    return inputs_received() >= g_published;
+}
+static int outputs_in(void)
+{
+    return n_man >= g_want_man && n_st >= g_want_st;
+}
+
+/* One daemon cycle at t, with every input published so far handed in
+ * first, then deliver what it published to our handlers. */
 static const cormp_maneuver_msg_t *tick(int64_t t)
 {
-    int before = n_man;
-    settle();
+    int64_t status_seq = d.ad.tx_seq_status;
+    deliver_until(t, all_inputs_in);
+    assert_int_equal(inputs_received(), g_published);
+    g_want_man = n_man + 1;
     (void)cormpd_tick(&d, t);
-    settle();
-    (void)cormpd_drain(&d, t);
-    assert_int_equal(n_man, before + 1);
+    g_want_st = n_st + (int)(d.ad.tx_seq_status - status_seq);
+    deliver_until(t, outputs_in);
+    assert_int_equal(n_man, g_want_man);
+    assert_int_equal(n_st, g_want_st);
     return &rx_man[n_man - 1];
 }
 
