@@ -2,7 +2,7 @@
 """Replay every recorded vehicle of every CommonRoad scenario in a folder and aggregate the comparison.
 
   batch_replay.py FOLDER [-j N] [--max-vehicles N] [--out DIR] [--replay PATH] [--json FILE]
-                  [-- extra cormp-replay options]
+                  [--hold S] [-- extra cormp-replay options]
 
 1. converts each scenario (FOLDER/*.xml) with tools/convert/commonroad2lcm.py, each recorded vehicle
    in turn as the ego (--max-vehicles N: the first N of each scenario), into DIR/logs/;
@@ -208,6 +208,9 @@ def main(argv=None) -> int:
     ap.add_argument("--replay", help="cormp-replay binary (default $CORMP_REPLAY, <build>/tools/replay/cormp-replay)")
     ap.add_argument("--json", help="aggregate JSON file (default <out>/aggregate.json)")
     ap.add_argument("--skip-convert", action="store_true", help="reuse the logs already in <out>/logs")
+    ap.add_argument("--hold", default="0.9",
+                    help="cormp-replay --hold: a driver lane change counts once the new lane is kept this "
+                         "long (default 0.9 s: 10 samples at 0.1 s, the definition the NGSIM data's counts use)")
     a = ap.parse_args(argv)
     folder = Path(a.folder)
     scenarios = sorted(folder.glob("*.xml"))
@@ -216,6 +219,8 @@ def main(argv=None) -> int:
         return 2
     if a.jobs < 1:
         ap.error("-j must be >= 1")
+    if a.hold and "--hold" not in extra:
+        extra = ["--hold", a.hold] + extra
     replay = find_replay(a.replay)
     if replay is None or not replay.is_file():
         print("batch_replay: cormp-replay not found (build it: cmake --build build, or pass --replay)",

@@ -326,6 +326,14 @@ class Road:
         """Centre line through lanelet i, its successors for `ahead` m and predecessors for `behind` m
         (the successors the ego visits when in `prefer`, else the straightest). Returns (points,
         real_start, real_end); a chain that stops at the map edge is extended straight."""
+        key = (i, ahead, behind, frozenset(prefer))
+        hit = self._poly_cache.get(key)
+        if hit is None:
+            hit = self._polyline(i, ahead, behind, prefer)
+            self._poly_cache[key] = hit
+        return hit
+
+    def _polyline(self, i: int, ahead: float, behind: float, prefer):
         pts = [self.centre[i]]
         total = 0.0
         j, seen = i, {i}
@@ -523,7 +531,8 @@ def fit_lane(line_xy: np.ndarray, real_start: bool, real_end: bool, ex, ey, yaw,
     xu = np.linspace(xs[0], xs[-1], max(8, int((xs[-1] - xs[0]) / 2.0)))
     yu = np.interp(xu, xs, ys)
     deg = 3 if len(xu) >= 4 else 1
-    coef = np.polynomial.polynomial.polyfit(xu, yu, deg)
+    vander = np.vander(xu, deg + 1, increasing=True)
+    coef = np.linalg.lstsq(vander, yu, rcond=None)[0]
     cc = [float(v) for v in coef] + [0.0] * (4 - len(coef))
     x_start = float(xs[0]) if real_start else float(min(xs[0], -opt.behind))
     x_end = float(xs[-1]) if real_end else max(float(xs[-1]), opt.ahead)
