@@ -507,10 +507,14 @@ static void test_driver_wobble_on_the_line_is_no_lane_change(void **state)
         set_lanes(&w, k < 60 ? 1 : 0);
         if (cormp_driver_step(&d, &w, (uint64_t)k, k * 100000, &c)) {
             confirmed++;
+            /* Confirmed once the new lane was kept 10 cycles (1 s at 10 Hz), the crossing one included,
+             * and dated at the crossing. */
             if (c.dir == CORMP_LAT_CLR) {
                 assert_int_equal(c.cycle, 60);
+                assert_int_equal(k, 69);
             } else {
                 assert_int_equal(c.cycle, 45);
+                assert_int_equal(k, 54);
             }
         }
     }

@@ -3,11 +3,13 @@
  */
 #include "driver.h"
 
+#include <math.h>
 #include <stddef.h>
 
 void cormp_driver_params_default(cormp_driver_params_t *p)
 {
     p->hold_s = 1.0;
+    p->rate_hz = 10.0;
     p->hold_accel_mps2 = 0.3;
     p->stop_speed_mps = 0.5;
 }
@@ -20,6 +22,8 @@ void cormp_driver_init(cormp_driver_t *d, const cormp_driver_params_t *p)
     d->cur_id = -1;
     d->cur_left_id = -1;
     d->cur_right_id = -1;
+    double h = floor(p->hold_s * p->rate_hz + 0.5);
+    d->hold_cycles = h >= 1.0 ? (h <= 1e6 ? (uint32_t)h : 1000000u) : 1u;
 }
 
 int32_t cormp_lane_id_at(const cormp_world_t *w, int rel)
@@ -60,13 +64,16 @@ int cormp_driver_step(cormp_driver_t *d, const cormp_world_t *world, uint64_t cy
             d->pend.utime_us = now_us;
             d->pend.from_lane_id = d->cur_id;
             d->pend.to_lane_id = id;
+            d->pend_cycles = 0;
         } else {
             d->pending = 0;
             d->lane_id_jumps++;
         }
     }
-    if (d->pending && id == d->pend.to_lane_id &&
-        (double)(now_us - d->pend.utime_us) >= d->p.hold_s * 1e6 - 0.5) {
+    if (d->pending && id == d->pend.to_lane_id) {
+        d->pend_cycles++;
+    }
+    if (d->pending && d->pend_cycles >= d->hold_cycles) {
         d->pending = 0;
         d->changes[d->pend.dir]++;
         if (confirmed != NULL) {

@@ -3,7 +3,10 @@
  *
  * Lateral: the id of the lane with relative index 0 changes to the id that
  * was the lane at relative index +1 (change left) or -1 (change right) in the
- * previous cycle, and stays that lane for at least hold_s (default 1 s). The
+ * previous cycle, and stays that lane for at least hold_s (default 1 s): for
+ * round(hold_s * rate_hz) cycles counting the crossing one (at 10 Hz the
+ * crossing cycle and the 9 after it, the dwell rule of the CommonRoad
+ * converter, so both count the same lane changes). The
  * change is dated at the first cycle in the new lane (where the ego's centre
  * crossed the boundary). A return to the origin lane within hold_s cancels
  * it (the ego wobbling on the line); an id change to a lane that was not a
@@ -34,6 +37,7 @@ typedef enum {
 
 typedef struct {
     double hold_s;           /* a lane change counts once the new lane is kept this long, default 1 */
+    double rate_hz;          /* cycle rate the detection is fed at, default 10 */
     double hold_accel_mps2;  /* |a| below: HOLD, default 0.3 */
     double stop_speed_mps;   /* v below: STOP, default 0.5 */
 } cormp_driver_params_t;
@@ -53,6 +57,8 @@ typedef struct {
     int32_t cur_left_id, cur_right_id; /* its neighbours then (-1: none) */
     uint8_t pending;
     cormp_driver_change_t pend;
+    uint32_t pend_cycles;    /* cycles in the new lane so far, the crossing one included */
+    uint32_t hold_cycles;    /* round(hold_s * rate_hz), at least 1 */
     uint64_t lane_id_jumps;
     uint64_t cancelled;      /* changes undone within hold_s */
     uint64_t changes[CORMP_LAT_DIR_COUNT];

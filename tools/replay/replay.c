@@ -423,6 +423,7 @@ cormp_status_t cormp_replay_run(cormp_replay_t *r, const cormp_replay_opts_t *o,
         *err = "planner or adapter parameters refused";
         return CORMP_ERR_CONFIG;
     }
+    r->o.dp.rate_hz = o->rate_hz;
     cormp_driver_init(&r->drv, &r->o.dp);
     cormp_compare_init(&r->cmp, o->window_s, o->after_s);
     if (cormp_eventlog_open(&r->rd, o->log_path) != CORMP_OK) {
