@@ -458,7 +458,9 @@ static int rule_speed(const cormp_params_t *p, const cormp_world_t *w, const cor
     for (k = 0; k < n; k++) {
         int l = tr->lane[k] >= 0 ? tr->lane[k] : sc->ego_lane;
         if (tr->v[k] > w->lane[l].speed_limit_mps + p->speed_tol_mps + 1e-9) {
-            int decreasing = (k == 0) ? (tr->a[0] < 0.0) : (tr->v[k] < tr->v[k - 1]);
+            /* the one exception: still in the lane it started in, above that
+             * lane's limit, and slowing down toward it */
+            int decreasing = l == sc->ego_lane && ((k == 0) ? (tr->a[0] < 0.0) : (tr->v[k] < tr->v[k - 1]));
             if (!decreasing) {
                 return CORMP_REJ_SPEED_LIMIT;
             }
@@ -541,6 +543,25 @@ static int rule_crosswalk(const cormp_world_t *w, const cormp_scene_t *sc, const
     return CORMP_REJ_NONE;
 }
 
+/* Time to collision with the relative deceleration of the ego's own
+ * profile (the modified TTC of Ozbay et al. 2008): gap = c t - d t^2 / 2 with
+ * closing speed c and closing deceleration d (objects move at constant
+ * velocity, so d is the ego's braking toward an object ahead, or its
+ * acceleration away from one behind). A conflict that the profile itself
+ * resolves (c^2 / 2d < gap) has no TTC; plain gap / c when d <= 0. */
+static double ttc_of(double gap, double c, double d)
+{
+    double disc;
+    if (d <= 1e-9) {
+        return gap / c;
+    }
+    disc = c * c - 2.0 * d * gap;
+    if (disc < 0.0) {
+        return CORMP_FAR;
+    }
+    return (c - sqrt(disc)) / d;
+}
+
 /* One pass over the predicted objects: collision, TTC, min gap and the
  * safety resource (evaluation.c documents its formula). Objects whose whole
  * sweep stays laterally clear of the ego's sweep by more than the largest
@@ -596,7 +617,8 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                  * footprints inflated by inflate_lat_m only, the uncertainty
                  * growth belongs to the overlap test above. */
                 if (closing > 1e-6 && lat_meet < p->inflate_lat_m) {
-                    ttc_min = cormp_min(ttc_min, cormp_max(lonc, 0.0) / closing);
+                    ttc_min = cormp_min(ttc_min, ttc_of(cormp_max(lonc, 0.0), closing,
+                                                        dx > 0.0 ? -tr->a[k] : tr->a[k]));
                 }
                 if (dx > 0.0) {
                     gap_min = cormp_min(gap_min, lonc);

@@ -1,0 +1,848 @@
+/*
+ * Unit tests of the core: ROC weights, every mu function at its anchors,
+ * parameter validation, each feasibility rule rejecting with its reason,
+ * the lateral commitment, and every kind of bad input.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cormp/cormp.h"
+#include "internal.h"
+
+static cormp_ctx_t ctx;
+static cormp_world_t w;
+static cormp_output_t out;
+static cormp_params_t P;
+static int64_t now_us;
+
+#define NEAR(a, b, eps) assert_true(fabs((double)(a) - (double)(b)) <= (eps))
+
+/* A straight road of n lanes, 3.5 m wide, ego in lane `ego` (0 = rightmost),
+ * limit 20 m/s, dashed lines between lanes, the ego at 15 m/s. */
+static void road(int n, int ego)
+{
+    int i;
+    cormp_world_clear(&w);
+    w.utime_us = 5000000;
+    w.ego.speed_mps = 15.0;
+    w.ego.length_m = 4.6;
+    w.ego.width_m = 1.9;
+    w.n_lane = (uint16_t)n;
+    for (i = 0; i < n; i++) {
+        cormp_lane_t *l = &w.lane[i];
+        l->id = 200 + i;
+        l->rel_index = (int8_t)(i - ego);
+        l->c[0] = 3.5 * (double)(i - ego);
+        l->x_start_m = -100.0;
+        l->x_end_m = 400.0;
+        l->width_m = 3.5;
+        l->speed_limit_mps = 20.0;
+        l->mark_left = i == n - 1 ? CORMP_MARK_ROAD_EDGE : CORMP_MARK_DASHED;
+        l->mark_right = i == 0 ? CORMP_MARK_ROAD_EDGE : CORMP_MARK_DASHED;
+        l->type = CORMP_LANE_DRIVING;
+    }
+}
+
+static cormp_object_t *add_obj(uint8_t cls, double x, double y, double vx, double vy)
+{
+    cormp_object_t *o = &w.obj[w.n_obj];
+    memset(o, 0, sizeof *o);
+    o->id = 1000u + w.n_obj;
+    o->cls = cls;
+    o->x_m = x;
+    o->y_m = y;
+    o->vx_mps = vx;
+    o->vy_mps = vy;
+    o->length_m = cls == CORMP_CLASS_PEDESTRIAN ? 0.6 : 4.6;
+    o->width_m = cls == CORMP_CLASS_PEDESTRIAN ? 0.6 : 1.9;
+    o->exist_prob = 1.0;
+    o->pos_std_m = 0.1;
+    w.n_obj++;
+    return o;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    cormp_params_default(&P);
+    assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+    now_us = 1000000;
+    return 0;
+}
+
+static cormp_status_t step(void)
+{
+    now_us += 100000;
+    return cormp_step(&ctx, &w, now_us, &out);
+}
+
+static int rej(int m)
+{
+    if (getenv("CORMP_TEST_VERBOSE") != NULL) {
+        char buf[600];
+        (void)cormp_explain(&out, buf, (int)sizeof buf);
+        print_message("%s | ttc %.2f\n", buf, out.eval[m].ttc_min_s);
+    }
+    return out.eval[m].reject;
+}
+
+/* ---------------- ROC weights and profiles ---------------- */
+
+static void roc_weights_for_six_resources_match_the_paper_to_1e4(void **state)
+{
+    const uint8_t rank[6] = {1, 2, 3, 4, 5, 6};
+    const double expect[6] = {0.4083, 0.2417, 0.1583, 0.1028, 0.0611, 0.0278};
+    double wt[6], sum = 0.0;
+    int i;
+    (void)state;
+    assert_int_equal(cormp_roc_weights(rank, wt), CORMP_OK);
+    for (i = 0; i < 6; i++) {
+        NEAR(wt[i], expect[i], 1e-4);
+        sum += wt[i];
+    }
+    NEAR(sum, 1.0, 1e-12);
+}
+
+static void roc_weights_follow_a_custom_ranking_and_refuse_a_non_permutation(void **state)
+{
+    const uint8_t rank[6] = {6, 5, 4, 3, 2, 1};
+    const uint8_t dup[6] = {1, 1, 3, 4, 5, 6};
+    const uint8_t zero[6] = {0, 2, 3, 4, 5, 6};
+    double wt[6];
+    (void)state;
+    assert_int_equal(cormp_roc_weights(rank, wt), CORMP_OK);
+    NEAR(wt[CORMP_R_CROWDEDNESS], 0.4083, 1e-4);
+    NEAR(wt[CORMP_R_SAFETY], 0.0278, 1e-4);
+    assert_int_equal(cormp_roc_weights(dup, wt), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_roc_weights(zero, wt), CORMP_ERR_RANGE);
+}
+
+static void profiles_rank_resources_as_in_the_paper_table(void **state)
+{
+    uint8_t r[6];
+    (void)state;
+    assert_int_equal(cormp_profile_rank(CORMP_PROFILE_REGULAR, r), CORMP_OK);
+    assert_int_equal(r[CORMP_R_SAFETY], 1);
+    assert_int_equal(r[CORMP_R_CROWDEDNESS], 6);
+    assert_int_equal(cormp_profile_rank(CORMP_PROFILE_AGGRESSIVE, r), CORMP_OK);
+    assert_int_equal(r[CORMP_R_OBJECTIVE], 1);
+    assert_int_equal(r[CORMP_R_SAFETY], 2);
+    assert_int_equal(cormp_profile_rank(CORMP_PROFILE_FUEL_EFFICIENT, r), CORMP_OK);
+    assert_int_equal(r[CORMP_R_ENERGY], 1);
+    assert_int_equal(r[CORMP_R_OBJECTIVE], 5);
+    assert_int_equal(cormp_profile_rank(CORMP_PROFILE_CUSTOM, r), CORMP_ERR_ENUM);
+    assert_int_equal(cormp_profile_parse("aggressive"), CORMP_PROFILE_AGGRESSIVE);
+    assert_int_equal(cormp_profile_parse("Fuel-Efficient"), CORMP_PROFILE_FUEL_EFFICIENT);
+    assert_int_equal(cormp_profile_parse("sporty"), -1);
+    assert_string_equal(cormp_profile_str(CORMP_PROFILE_REGULAR), "REGULAR");
+}
+
+static void custom_profile_uses_its_own_ranking(void **state)
+{
+    cormp_params_t p;
+    const uint8_t rank[6] = {2, 1, 3, 4, 5, 6};
+    (void)state;
+    cormp_params_default(&p);
+    p.profile = CORMP_PROFILE_CUSTOM;
+    memcpy(p.rank, rank, sizeof rank);
+    assert_int_equal(cormp_init(&ctx, &p), CORMP_OK);
+    NEAR(ctx.weights[CORMP_R_COMFORT], 0.4083, 1e-4);
+    p.rank[1] = 2; /* not a permutation any more */
+    assert_int_equal(cormp_set_params(&ctx, &p), CORMP_ERR_CONFIG);
+}
+
+/* ---------------- parameters ---------------- */
+
+static void default_parameters_are_valid(void **state)
+{
+    const char *bad = "x";
+    (void)state;
+    assert_int_equal(cormp_params_validate(&P, &bad), CORMP_OK);
+    assert_null(bad);
+}
+
+static void bad_parameters_are_refused_with_the_field_name(void **state)
+{
+    cormp_params_t p;
+    const char *bad = NULL;
+    (void)state;
+    p = P;
+    p.ttc_min_s = NAN;
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_NOT_FINITE);
+    assert_string_equal(bad, "ttc_min_s");
+    p = P;
+    p.rate_hz = 0.0;
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "rate_hz");
+    p = P;
+    p.dt_s = 0.01; /* 401 samples: more than the scratch holds */
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "dt_s");
+    p = P;
+    p.comfort_lon_zero_mps2 = 0.5;
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    p = P;
+    p.profile = 9;
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "profile");
+    p = P;
+    p.state_desired = 0.9;
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    assert_int_equal(cormp_params_validate(NULL, &bad), CORMP_ERR_NULL);
+    /* init with bad params: defaults kept, error returned */
+    p = P;
+    p.a_min_mps2 = 1.0;
+    assert_int_equal(cormp_init(&ctx, &p), CORMP_ERR_CONFIG);
+    NEAR(ctx.params.a_min_mps2, -6.0, 1e-12);
+}
+
+/* ---------------- mu functions at their anchors ---------------- */
+
+static void comfort_mu_is_one_at_full_anchor_zero_at_zero_anchor_linear_between(void **state)
+{
+    (void)state;
+    NEAR(cormp_mu_comfort(&P, 0.0, 0.0), 1.0, 1e-12);
+    NEAR(cormp_mu_comfort(&P, 1.0, 0.5), 1.0, 1e-12);   /* both full anchors */
+    NEAR(cormp_mu_comfort(&P, 3.5, 0.0), 0.0, 1e-12);   /* lon zero anchor */
+    NEAR(cormp_mu_comfort(&P, 0.0, 2.0), 0.0, 1e-12);   /* lat zero anchor */
+    NEAR(cormp_mu_comfort(&P, 2.25, 0.0), 0.5, 1e-12);  /* lon midpoint */
+    NEAR(cormp_mu_comfort(&P, 0.0, 1.25), 0.5, 1e-12);  /* lat midpoint */
+    NEAR(cormp_mu_comfort(&P, -2.25, 1.25), 0.5, 1e-12); /* min of the two, sign ignored */
+    NEAR(cormp_mu_linear_down(5.0, 1.0, 3.0), 0.0, 1e-12);
+}
+
+static void objective_mu_is_one_at_the_limit_and_zero_standing_still(void **state)
+{
+    (void)state;
+    /* 4 s at the 20 m/s limit in a free lane */
+    NEAR(cormp_mu_objective(80.0, 20.0, 20.0, 20.0, 4.0), 1.0, 1e-12);
+    NEAR(cormp_mu_objective(0.0, 0.0, 20.0, 20.0, 4.0), 0.0, 1e-12);
+    /* half the limit: half the progress */
+    NEAR(cormp_mu_objective(40.0, 10.0, 20.0, 20.0, 4.0), 0.5, 1e-12);
+    /* at the limit but the lane is blocked (potential 0): only the horizon counts */
+    NEAR(cormp_mu_objective(80.0, 20.0, 0.0, 20.0, 4.0), 0.5, 1e-12);
+}
+
+static void apriori_mu_is_one_in_the_lane_zero_at_ap_lanes_zero_widths_and_doubles_when_urgent(void **state)
+{
+    (void)state;
+    NEAR(cormp_mu_apriori(&P, 0.0, 3.5, 0), 1.0, 1e-12);
+    NEAR(cormp_mu_apriori(&P, 3.5, 3.5, 0), 0.5, 1e-12);
+    NEAR(cormp_mu_apriori(&P, -7.0, 3.5, 0), 0.0, 1e-12);
+    NEAR(cormp_mu_apriori(&P, 3.5, 3.5, 1), 0.0, 1e-12);
+    NEAR(cormp_mu_apriori(&P, 1.75, 3.5, 1), 0.5, 1e-12);
+}
+
+static void energy_mu_charges_kinetic_energy_gained_and_nothing_for_braking(void **state)
+{
+    (void)state;
+    NEAR(cormp_mu_energy(&P, 10.0, 10.0, 20.0), 1.0, 1e-12);
+    NEAR(cormp_mu_energy(&P, 15.0, 5.0, 20.0), 1.0, 1e-12); /* decelerating: 0 J */
+    NEAR(cormp_mu_energy(&P, 0.0, 20.0, 20.0), 0.0, 1e-12); /* 0 to the limit: all of it */
+    /* 10 -> 14.142 m/s adds 1/2 m (200 - 100) = 1/4 of 1/2 m 400 */
+    NEAR(cormp_mu_energy(&P, 10.0, sqrt(200.0), 20.0), 0.75, 1e-9);
+}
+
+static void crowdedness_mu_is_one_empty_and_zero_at_crowd_ref(void **state)
+{
+    (void)state;
+    NEAR(cormp_mu_crowd(&P, 0.0), 1.0, 1e-12);
+    NEAR(cormp_mu_crowd(&P, 3.0), 0.5, 1e-12);
+    NEAR(cormp_mu_crowd(&P, 6.0), 0.0, 1e-12);
+    NEAR(cormp_mu_crowd(&P, 12.0), 0.0, 1e-12);
+}
+
+static void safety_mu_is_gap_over_rss_distance_or_lateral_clearance(void **state)
+{
+    double d;
+    (void)state;
+    /* RSS, both at 20 m/s: 20*0.75 + 0.5*3.5*0.5625 + 22.625^2/8 - 400/16 */
+    d = cormp_rss_distance(&P, 20.0, 20.0);
+    NEAR(d, 15.0 + 0.984375 + 22.625 * 22.625 / 8.0 - 25.0, 1e-9);
+    NEAR(cormp_rss_distance(&P, 0.0, 30.0), 0.0, 1e-12); /* fast front vehicle: no distance needed */
+    NEAR(cormp_mu_safety_pair(&P, d, d, -1.0), 1.0, 1e-12);
+    NEAR(cormp_mu_safety_pair(&P, 0.5 * d, d, -1.0), 0.5, 1e-12);
+    NEAR(cormp_mu_safety_pair(&P, 0.0, d, -1.0), 0.0, 1e-12);
+    NEAR(cormp_mu_safety_pair(&P, 0.0, d, 1.0), 1.0, 1e-12);  /* safe_lat_m clear beside it */
+    NEAR(cormp_mu_safety_pair(&P, 0.0, d, 0.25), 0.25, 1e-12);
+    NEAR(cormp_mu_safety_pair(&P, 5.0, 0.0, -1.0), 1.0, 1e-12);
+}
+
+static void resource_states_follow_the_thresholds(void **state)
+{
+    (void)state;
+    assert_int_equal(cormp_state_of(&P, 0.75), CORMP_S_ACQUIRED);
+    assert_int_equal(cormp_state_of(&P, 0.74), CORMP_S_DESIRED);
+    assert_int_equal(cormp_state_of(&P, 0.5), CORMP_S_DESIRED);
+    assert_int_equal(cormp_state_of(&P, 0.49), CORMP_S_THREATENED);
+    assert_int_equal(cormp_state_of(&P, 0.25), CORMP_S_THREATENED);
+    assert_int_equal(cormp_state_of(&P, 0.1), CORMP_S_LOSS);
+}
+
+static void profit_is_the_weighted_sum_of_the_mus(void **state)
+{
+    int m, r;
+    (void)state;
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, 50.0, 0.0, 12.0, 0.0);
+    assert_int_equal(step(), CORMP_OK);
+    for (m = 0; m < CORMP_N_MANEUVERS; m++) {
+        double v = 0.0;
+        if (!out.eval[m].feasible) {
+            continue;
+        }
+        for (r = 0; r < CORMP_N_RESOURCES; r++) {
+            v += out.weights[r] * out.eval[m].mu[r];
+            assert_int_equal(out.eval[m].state[r], cormp_state_of(&P, out.eval[m].mu[r]));
+        }
+        NEAR(out.eval[m].value, v, 1e-12);
+    }
+}
+
+/* ---------------- feasibility rules ---------------- */
+
+static void single_lane_road_lane_changes_rejected_no_lane(void **state)
+{
+    (void)state;
+    road(1, 0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_NO_LANE);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_NO_LANE);
+    assert_int_equal(out.maneuver, CORMP_M_KLA); /* free road below the limit */
+}
+
+static void merging_lane_that_ends_within_the_maneuver_rejected_no_lane(void **state)
+{
+    (void)state;
+    road(2, 0);
+    w.lane[1].x_end_m = 40.0; /* the left lane ends 40 m ahead, the ego lane goes on */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_NO_LANE);
+}
+
+static void shoulder_to_the_right_rejected_lane_type(void **state)
+{
+    (void)state;
+    road(2, 1);
+    w.lane[0].type = CORMP_LANE_SHOULDER;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_LANE_TYPE);
+}
+
+static void restricted_and_bus_lanes_rejected_restricted(void **state)
+{
+    (void)state;
+    road(3, 1);
+    w.lane[2].restricted = 1;
+    w.lane[0].type = CORMP_LANE_BUS;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_RESTRICTED);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_RESTRICTED);
+}
+
+static void solid_double_and_road_edge_lines_rejected_solid_line(void **state)
+{
+    (void)state;
+    road(3, 1);
+    w.lane[1].mark_left = CORMP_MARK_SOLID;
+    w.lane[1].mark_right = CORMP_MARK_DOUBLE;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_SOLID_LINE);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_SOLID_LINE);
+    road(3, 1);
+    w.lane[0].mark_left = CORMP_MARK_ROAD_EDGE; /* seen from the other lane's side */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_SOLID_LINE);
+    assert_true(out.eval[CORMP_M_CLL].feasible);
+}
+
+static void lane_change_right_after_another_rejected_dwell(void **state)
+{
+    (void)state;
+    road(3, 1);
+    ctx.has_lateral = 1;
+    ctx.last_lateral_us = now_us; /* a change completed 0.1 s before this cycle */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_DWELL);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_DWELL);
+    now_us += (int64_t)(P.lc_dwell_s * 1e6);
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_CLL].feasible);
+}
+
+static void lane_change_in_progress_holds_and_rejects_the_other_side_committed(void **state)
+{
+    (void)state;
+    road(3, 1);
+    add_obj(CORMP_CLASS_STATIC, 120.0, 0.0, 0.0, 0.0); /* blocks the ego lane */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.maneuver, CORMP_M_CLR); /* keep right: the right lane is free */
+    assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING);
+    assert_int_equal(out.target_lane_id, 200);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.maneuver, CORMP_M_CLR);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_COMMITTED);
+}
+
+static void above_the_limit_holding_speed_rejected_speed_limit(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = 24.0; /* limit 20 */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_SPEED_LIMIT);
+    assert_true(out.eval[CORMP_M_KLD].feasible); /* decelerating toward it is allowed */
+    assert_true(out.eval[out.maneuver].target_speed_mps < 24.0);
+}
+
+static void faster_lane_limit_respected_by_lane_change(void **state)
+{
+    int k;
+    (void)state;
+    road(2, 0);
+    w.lane[1].speed_limit_mps = 12.0; /* the left lane is slower than the ego */
+    assert_int_equal(step(), CORMP_OK);
+    /* the change must slow down to 12 m/s before the ego is in that lane */
+    for (k = 0; k < ctx.scene.n_samples; k++) {
+        const cormp_traj_t *t = &ctx.scene.traj[CORMP_M_CLL];
+        if (out.eval[CORMP_M_CLL].feasible && t->lane[k] == 1) {
+            assert_true(t->v[k] <= 12.0 + 1e-9);
+        }
+    }
+    if (!out.eval[CORMP_M_CLL].feasible) {
+        assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_SPEED_LIMIT);
+    }
+}
+
+static void red_light_too_close_to_stop_rejects_stop_dynamics(void **state)
+{
+    cormp_light_t *l;
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = 20.0;
+    w.n_light = 1;
+    l = &w.light[0];
+    l->lane_id = 200;
+    l->state = CORMP_LIGHT_RED;
+    l->stop_line_x_m = 15.0; /* needs ~16 m/s^2 */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_STOP), CORMP_REJ_DYNAMICS);
+}
+
+static void red_and_unknown_lights_rejected_red_light_stop_stays(void **state)
+{
+    int s;
+    (void)state;
+    for (s = 0; s < 2; s++) {
+        road(1, 0);
+        w.n_light = 1;
+        w.light[0].lane_id = 200;
+        w.light[0].state = s == 0 ? CORMP_LIGHT_RED : CORMP_LIGHT_UNKNOWN;
+        w.light[0].stop_line_x_m = 40.0;
+        assert_int_equal(step(), CORMP_OK);
+        assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_RED_LIGHT);
+        assert_int_equal(rej(CORMP_M_KLA), CORMP_REJ_RED_LIGHT);
+        assert_true(out.eval[CORMP_M_STOP].feasible);
+        assert_int_equal(out.maneuver, CORMP_M_STOP);
+        assert_true(out.eval[CORMP_M_STOP].end_s_m + 2.3 <= 40.0);
+    }
+    /* a light of another lane does not concern the ego */
+    road(2, 0);
+    w.n_light = 1;
+    w.light[0].lane_id = 201;
+    w.light[0].state = CORMP_LIGHT_RED;
+    w.light[0].stop_line_x_m = 40.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    /* nor a line already behind the front bumper */
+    road(1, 0);
+    w.n_light = 1;
+    w.light[0].lane_id = 200;
+    w.light[0].state = CORMP_LIGHT_RED;
+    w.light[0].stop_line_x_m = 1.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+}
+
+static void amber_with_comfortable_stop_rejected_amber_but_too_close_may_cross(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.n_light = 1;
+    w.light[0].lane_id = 200;
+    w.light[0].state = CORMP_LIGHT_AMBER;
+    w.light[0].stop_line_x_m = 50.0; /* 15 m/s: stopping needs 2.4 m/s^2 <= 3 */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_AMBER_LIGHT);
+    w.light[0].stop_line_x_m = 15.0; /* stopping needs 8.9 m/s^2: go through */
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+}
+
+static void pedestrian_on_crosswalk_rejects_crossing_crosswalk(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.n_crosswalk = 1;
+    w.crosswalk[0].x_near_m = 45.0;
+    w.crosswalk[0].x_far_m = 49.0;
+    w.crosswalk[0].y_right_m = -5.0;
+    w.crosswalk[0].y_left_m = 5.0;
+    add_obj(CORMP_CLASS_PEDESTRIAN, 47.0, 3.0, 0.0, -1.0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_CROSSWALK);
+    assert_int_equal(rej(CORMP_M_KLA), CORMP_REJ_CROSSWALK);
+    assert_true(out.eval[CORMP_M_STOP].feasible);
+    assert_true(out.eval[CORMP_M_STOP].end_s_m + 2.3 <= 45.0);
+    /* pedestrian waiting 4 m beside it, walking away: the crosswalk is free */
+    w.obj[0].y_m = 9.0;
+    w.obj[0].vy_mps = 1.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+}
+
+static void car_beside_the_ego_rejects_lane_change_collision(void **state)
+{
+    (void)state;
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, 2.0, 3.5, 15.0, 0.0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_COLLISION);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+}
+
+static void fast_car_closing_in_target_lane_rejects_lane_change_ttc(void **state)
+{
+    (void)state;
+    road(2, 0);
+    /* 55 m behind in the left lane, 12 m/s faster: the ego would enter its
+     * path with less than 2 s to collision (but no overlap within 4 s) */
+    add_obj(CORMP_CLASS_CAR, -55.0, 3.5, 27.0, 0.0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_TTC);
+    assert_true(out.eval[CORMP_M_CLL].ttc_min_s < P.ttc_min_s);
+}
+
+static void nothing_feasible_gives_the_flagged_emergency_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = 20.0;
+    add_obj(CORMP_CLASS_STATIC, 12.0, 0.0, 0.0, 0.0); /* 7 m gap at 20 m/s */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.fallback, CORMP_FB_NONE_FEASIBLE);
+    assert_int_equal(out.maneuver, CORMP_M_STOP);
+    NEAR(out.accel_cmd_mps2, P.a_min_mps2, 1e-12);
+    assert_int_equal(out.runner_up, -1);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_COLLISION);
+}
+
+static void objects_below_min_exist_prob_are_ignored(void **state)
+{
+    cormp_object_t *o;
+    (void)state;
+    road(1, 0);
+    o = add_obj(CORMP_CLASS_STATIC, 12.0, 0.0, 0.0, 0.0);
+    o->exist_prob = 0.1;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+    assert_int_equal(out.n_interacting, 0);
+}
+
+static void far_lane_and_far_away_objects_are_not_interacting(void **state)
+{
+    (void)state;
+    road(4, 0);
+    add_obj(CORMP_CLASS_CAR, 30.0, 10.5, 15.0, 0.0);  /* lane +3: out of reach */
+    add_obj(CORMP_CLASS_CAR, 900.0, 0.0, 15.0, 0.0);  /* beyond the window */
+    add_obj(CORMP_CLASS_CAR, -300.0, 0.0, 15.0, 0.0); /* far behind, not closing */
+    add_obj(CORMP_CLASS_CAR, 30.0, 3.5, 15.0, 0.0);   /* lane +1: interacting */
+    add_obj(CORMP_CLASS_CAR, -40.0, 0.0, 25.0, 0.0);  /* behind, closing fast */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.n_interacting, 2);
+}
+
+static void keep_right_a_priori_lane_is_the_rightmost_free_lane_or_the_route(void **state)
+{
+    (void)state;
+    road(3, 2);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.ap_lane_rel, -2);
+    /* a stopped car blocks the rightmost lane: the middle one becomes L_ap */
+    add_obj(CORMP_CLASS_STATIC, 80.0, -7.0, 0.0, 0.0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.ap_lane_rel, -1);
+    /* a route wins over the policy */
+    w.route.valid = 1;
+    w.route.ap_lane_rel = 0;
+    w.route.dist_to_required_m = 1000.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.ap_lane_rel, 0);
+}
+
+static void explanation_names_the_decision_the_runner_up_and_the_rejections(void **state)
+{
+    char buf[512];
+    int n;
+    (void)state;
+    road(1, 0);
+    w.n_light = 1;
+    w.light[0].lane_id = 200;
+    w.light[0].state = CORMP_LIGHT_RED;
+    w.light[0].stop_line_x_m = 40.0;
+    assert_int_equal(step(), CORMP_OK);
+    n = cormp_explain(&out, buf, (int)sizeof buf);
+    assert_true(n > 0 && n < (int)sizeof buf);
+    assert_non_null(strstr(buf, "STOP V="));
+    assert_non_null(strstr(buf, "KLS rejected red_light"));
+    assert_non_null(strstr(buf, "safety acquired"));
+    /* truncation keeps a terminated string */
+    n = cormp_explain(&out, buf, 10);
+    assert_int_equal((int)strlen(buf), 9);
+    assert_int_equal(cormp_explain(&out, NULL, 10), 0);
+}
+
+/* ---------------- bad input ---------------- */
+
+static void expect_invalid(cormp_status_t want)
+{
+    int m;
+    assert_int_equal(step(), want);
+    assert_int_equal(out.status, want);
+    assert_int_equal(out.fallback, CORMP_FB_INVALID_INPUT);
+    assert_int_equal(out.maneuver, CORMP_M_STOP);
+    NEAR(out.accel_cmd_mps2, P.a_min_mps2, 1e-12);
+    for (m = 0; m < CORMP_N_MANEUVERS; m++) {
+        assert_int_equal(out.eval[m].reject, CORMP_REJ_INPUT);
+        assert_false(out.eval[m].feasible);
+    }
+    assert_int_equal(cormp_world_validate(&w) == CORMP_OK ? CORMP_ERR_TIME : cormp_world_validate(&w), want);
+}
+
+static void nan_and_inf_inputs_rejected_not_finite_with_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = NAN;
+    expect_invalid(CORMP_ERR_NOT_FINITE);
+    road(1, 0);
+    add_obj(CORMP_CLASS_CAR, INFINITY, 0.0, 0.0, 0.0);
+    expect_invalid(CORMP_ERR_NOT_FINITE);
+    road(1, 0);
+    w.lane[0].c[2] = NAN;
+    expect_invalid(CORMP_ERR_NOT_FINITE);
+    road(1, 0);
+    w.n_light = 1;
+    w.light[0].stop_line_x_m = -INFINITY;
+    expect_invalid(CORMP_ERR_NOT_FINITE);
+}
+
+static void negative_sizes_and_out_of_range_values_rejected_range_with_fallback(void **state)
+{
+    cormp_object_t *o;
+    (void)state;
+    road(1, 0);
+    w.ego.length_m = -4.0;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.ego.speed_mps = -1.0;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    o = add_obj(CORMP_CLASS_CAR, 20.0, 0.0, 0.0, 0.0);
+    o->width_m = 0.0;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    o = add_obj(CORMP_CLASS_CAR, 20.0, 0.0, 0.0, 0.0);
+    o->exist_prob = 1.5;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].x_end_m = w.lane[0].x_start_m;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.n_crosswalk = 1;
+    w.crosswalk[0].x_near_m = 30.0;
+    w.crosswalk[0].x_far_m = 26.0;
+    w.crosswalk[0].y_right_m = -3.0;
+    w.crosswalk[0].y_left_m = 3.0;
+    expect_invalid(CORMP_ERR_RANGE);
+}
+
+static void counts_over_capacity_rejected_capacity_with_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.n_obj = CORMP_MAX_OBJECTS + 1;
+    expect_invalid(CORMP_ERR_CAPACITY);
+    road(1, 0);
+    w.n_lane = CORMP_MAX_LANES + 1;
+    expect_invalid(CORMP_ERR_CAPACITY);
+    road(1, 0);
+    w.n_light = 60000;
+    expect_invalid(CORMP_ERR_CAPACITY);
+}
+
+static void enums_out_of_range_rejected_enum_with_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    add_obj(CORMP_CLASS_COUNT, 20.0, 0.0, 0.0, 0.0);
+    expect_invalid(CORMP_ERR_ENUM);
+    road(1, 0);
+    w.lane[0].mark_left = 200;
+    expect_invalid(CORMP_ERR_ENUM);
+    road(1, 0);
+    w.lane[0].type = CORMP_LANE_TYPE_COUNT;
+    expect_invalid(CORMP_ERR_ENUM);
+    road(1, 0);
+    w.n_light = 1;
+    w.light[0].state = 7;
+    expect_invalid(CORMP_ERR_ENUM);
+}
+
+static void duplicate_ids_rejected_duplicate_with_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    add_obj(CORMP_CLASS_CAR, 20.0, 0.0, 0.0, 0.0);
+    add_obj(CORMP_CLASS_CAR, 40.0, 0.0, 0.0, 0.0);
+    w.obj[1].id = w.obj[0].id;
+    expect_invalid(CORMP_ERR_DUPLICATE);
+    road(2, 0);
+    w.lane[1].id = w.lane[0].id;
+    expect_invalid(CORMP_ERR_DUPLICATE);
+    road(2, 0);
+    w.lane[1].rel_index = 0;
+    expect_invalid(CORMP_ERR_DUPLICATE);
+}
+
+static void road_without_ego_lane_rejected_no_ego_lane_with_fallback(void **state)
+{
+    (void)state;
+    road(2, 0);
+    w.lane[0].rel_index = -1;
+    w.lane[1].rel_index = 1;
+    expect_invalid(CORMP_ERR_NO_EGO_LANE);
+    road(1, 0);
+    w.n_lane = 0;
+    expect_invalid(CORMP_ERR_NO_EGO_LANE);
+}
+
+static void time_going_backwards_or_standing_still_rejected_time_with_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    assert_int_equal(step(), CORMP_OK);
+    now_us -= 200000; /* step() adds 100 ms: 100 ms back in time */
+    expect_invalid(CORMP_ERR_TIME);
+    now_us -= 100000; /* exactly the time of the last valid step */
+    expect_invalid(CORMP_ERR_TIME);
+    now_us += 100000;
+    assert_int_equal(step(), CORMP_OK); /* time moves on: planning resumes */
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+}
+
+static void null_arguments_are_refused(void **state)
+{
+    (void)state;
+    assert_int_equal(cormp_step(&ctx, NULL, 5, &out), CORMP_ERR_NULL);
+    assert_int_equal(out.fallback, CORMP_FB_INVALID_INPUT);
+    assert_int_equal(cormp_step(NULL, &w, 6, &out), CORMP_ERR_NULL);
+    assert_int_equal(cormp_step(&ctx, &w, 7, NULL), CORMP_ERR_NULL);
+    assert_int_equal(cormp_init(NULL, &P), CORMP_ERR_NULL);
+    assert_int_equal(cormp_world_validate(NULL), CORMP_ERR_NULL);
+}
+
+static void stale_input_fallback_from_the_daemon_counts_as_a_cycle(void **state)
+{
+    uint64_t c;
+    (void)state;
+    road(1, 0);
+    assert_int_equal(step(), CORMP_OK);
+    c = out.cycle;
+    cormp_fallback(&ctx, now_us + 100000, CORMP_FB_STALE_INPUT, &out);
+    assert_int_equal(out.cycle, c + 1);
+    assert_int_equal(out.fallback, CORMP_FB_STALE_INPUT);
+    assert_int_equal(out.status, CORMP_ERR_STALE);
+    assert_int_equal(out.maneuver, CORMP_M_STOP);
+    NEAR(out.accel_cmd_mps2, P.a_min_mps2, 1e-12);
+    assert_int_equal(out.eval[CORMP_M_KLS].reject, CORMP_REJ_INPUT);
+}
+
+static void names_are_stable_and_never_null(void **state)
+{
+    (void)state;
+    assert_string_equal(cormp_reject_str(CORMP_REJ_TTC), "ttc");
+    assert_string_equal(cormp_reject_str(CORMP_REJ_RED_LIGHT), "red_light");
+    assert_string_equal(cormp_reject_str(99), "unknown");
+    assert_string_equal(cormp_state_str(CORMP_S_THREATENED), "threatened");
+    assert_string_equal(cormp_lat_mode_str(CORMP_LAT_ABORTING), "aborting");
+    assert_string_equal(cormp_fallback_str(CORMP_FB_NONE_FEASIBLE), "none_feasible");
+    assert_string_equal(cormp_maneuver_str(CORMP_M_CLL), "CLL");
+    assert_string_equal(cormp_resource_str(CORMP_R_APRIORI), "APRIORI");
+    assert_string_equal(cormp_status_str(CORMP_ERR_NO_EGO_LANE), "no_ego_lane");
+    assert_string_equal(cormp_status_str((cormp_status_t)-99), "unknown");
+}
+
+int main(void)
+{
+#define T(f) cmocka_unit_test_setup(f, setup)
+    const struct CMUnitTest tests[] = {
+        T(roc_weights_for_six_resources_match_the_paper_to_1e4),
+        T(roc_weights_follow_a_custom_ranking_and_refuse_a_non_permutation),
+        T(profiles_rank_resources_as_in_the_paper_table),
+        T(custom_profile_uses_its_own_ranking),
+        T(default_parameters_are_valid),
+        T(bad_parameters_are_refused_with_the_field_name),
+        T(comfort_mu_is_one_at_full_anchor_zero_at_zero_anchor_linear_between),
+        T(objective_mu_is_one_at_the_limit_and_zero_standing_still),
+        T(apriori_mu_is_one_in_the_lane_zero_at_ap_lanes_zero_widths_and_doubles_when_urgent),
+        T(energy_mu_charges_kinetic_energy_gained_and_nothing_for_braking),
+        T(crowdedness_mu_is_one_empty_and_zero_at_crowd_ref),
+        T(safety_mu_is_gap_over_rss_distance_or_lateral_clearance),
+        T(resource_states_follow_the_thresholds),
+        T(profit_is_the_weighted_sum_of_the_mus),
+        T(single_lane_road_lane_changes_rejected_no_lane),
+        T(merging_lane_that_ends_within_the_maneuver_rejected_no_lane),
+        T(shoulder_to_the_right_rejected_lane_type),
+        T(restricted_and_bus_lanes_rejected_restricted),
+        T(solid_double_and_road_edge_lines_rejected_solid_line),
+        T(lane_change_right_after_another_rejected_dwell),
+        T(lane_change_in_progress_holds_and_rejects_the_other_side_committed),
+        T(above_the_limit_holding_speed_rejected_speed_limit),
+        T(faster_lane_limit_respected_by_lane_change),
+        T(red_light_too_close_to_stop_rejects_stop_dynamics),
+        T(red_and_unknown_lights_rejected_red_light_stop_stays),
+        T(amber_with_comfortable_stop_rejected_amber_but_too_close_may_cross),
+        T(pedestrian_on_crosswalk_rejects_crossing_crosswalk),
+        T(car_beside_the_ego_rejects_lane_change_collision),
+        T(fast_car_closing_in_target_lane_rejects_lane_change_ttc),
+        T(nothing_feasible_gives_the_flagged_emergency_fallback),
+        T(objects_below_min_exist_prob_are_ignored),
+        T(far_lane_and_far_away_objects_are_not_interacting),
+        T(keep_right_a_priori_lane_is_the_rightmost_free_lane_or_the_route),
+        T(explanation_names_the_decision_the_runner_up_and_the_rejections),
+        T(nan_and_inf_inputs_rejected_not_finite_with_fallback),
+        T(negative_sizes_and_out_of_range_values_rejected_range_with_fallback),
+        T(counts_over_capacity_rejected_capacity_with_fallback),
+        T(enums_out_of_range_rejected_enum_with_fallback),
+        T(duplicate_ids_rejected_duplicate_with_fallback),
+        T(road_without_ego_lane_rejected_no_ego_lane_with_fallback),
+        T(time_going_backwards_or_standing_still_rejected_time_with_fallback),
+        T(null_arguments_are_refused),
+        T(stale_input_fallback_from_the_daemon_counts_as_a_cycle),
+        T(names_are_stable_and_never_null),
+    };
+#undef T
+    if (getenv("CORMP_TEST_FILTER") != NULL) {
+        cmocka_set_test_filter(getenv("CORMP_TEST_FILTER"));
+    }
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
