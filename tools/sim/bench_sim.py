@@ -39,7 +39,8 @@ def _job(job):
     if sim == "highway":
         import sim_highway as sh
         pl = _planner(args_d, float(args_d["policy_hz"])) if driver == "cormp" else None
-        m = sh.run_episode(env, seed, driver, pl, policy_hz=args_d["policy_hz"])
+        m = sh.run_episode(env, seed, driver, pl, policy_hz=args_d["policy_hz"],
+                           longitudinal=args_d["longitudinal"])
     else:
         import sim_sumo as ss
         pl = _planner(args_d, 1.0 / ss.STEP_S) if driver == "cormp" else None
@@ -113,6 +114,9 @@ def main(argv=None) -> int:
     ap.add_argument("--seed0", type=int, default=0)
     ap.add_argument("--jobs", "-j", type=int, default=2)
     ap.add_argument("--policy-hz", type=int, default=5, help="highway-env decision rate (default 5 Hz)")
+    ap.add_argument("--longitudinal", choices=["accel", "discrete"], default="accel",
+                    help="highway-env: cormp's acceleration command as the speed setpoint (default), or "
+                         "FASTER/IDLE/SLOWER alone")
     ap.add_argument("--sumo-max-s", type=float, default=240.0, help="longest ego drive in SUMO (default 240 s)")
     ap.add_argument("--profile", default="regular", choices=["regular", "aggressive", "fuel-efficient"])
     ap.add_argument("--build", default=None, help="build folder (default $CORMP_BUILD_DIR or <repo>/build)")
@@ -121,7 +125,7 @@ def main(argv=None) -> int:
 
     envs = a.env.split(",") if a.env else (HW_ENVS if a.sim == "all" else ["highway-v0"])
     kinds = a.sumo.split(",") if a.sumo else (SUMO_KINDS if a.sim == "all" else ["urban"])
-    args_d = {"build": a.build, "profile": a.profile, "policy_hz": a.policy_hz, "sumo_max_s": a.sumo_max_s}
+    args_d = {"build": a.build, "profile": a.profile, "policy_hz": a.policy_hz, "longitudinal": a.longitudinal, "sumo_max_s": a.sumo_max_s}
     jobs = []
     for s in range(a.seed0, a.seed0 + a.episodes):
         if a.sim in ("highway", "all"):

@@ -124,8 +124,12 @@ int cormp_bridge_step(int64_t now_us, void *out, int cap)
     st = cormp_adapter_build_world(&g_ad, now_us, &g_world, &meta.stale_mask, meta.age_us);
     if (st == CORMP_OK) {
         /* An invalid snapshot still fills g_out with the fallback; the
-         * status travels in the message. */
-        (void)cormp_step(&g_ctx, &g_world, now_us, &g_out);
+         * status travels in the message (g_out.status). */
+        cormp_status_t step_st = cormp_step(&g_ctx, &g_world, now_us, &g_out);
+        if (step_st < 0 && g_out.fallback == (uint8_t)CORMP_FB_NONE) {
+            cormp_fallback(&g_ctx, now_us, (uint8_t)CORMP_FB_INVALID_INPUT, &g_out);
+            g_out.status = (int32_t)step_st;
+        }
     } else {
         cormp_fallback(&g_ctx, now_us, cormp_adapter_fallback_of(st), &g_out);
         g_out.status = (int32_t)st;

@@ -256,7 +256,7 @@ def _lane_key(lane_index, n_lanes):
 
 def run_episode(name: str, seed: int, driver: str, planner: cb.Planner | None = None,
                 policy_hz: int = 5, sim_hz: int | None = None, duration: float | None = None,
-                recorder=None, env=None) -> dict:
+                recorder=None, env=None, longitudinal: str = "accel") -> dict:
     """One episode; driver 'cormp' (needs planner) or 'idm' (highway-env's IDM+MOBIL as the ego).
     recorder(channel_name, utime, bytes) receives the perception messages when given."""
     from highway_env.vehicle.behavior import IDMVehicle
@@ -309,10 +309,11 @@ def run_episode(name: str, seed: int, driver: str, planner: cb.Planner | None = 
             man, _ = planner.step(utime)
             m["decisions"][cb.MANEUVERS[man.maneuver]] += 1
             m["fallbacks"] += int(man.fallback != 0)
-            action = apply_decision(ego, man, n_lanes)
+            before = float(ego.target_speed)
+            action = apply_decision(ego, man, n_lanes, longitudinal)
             if action in (A_LEFT, A_RIGHT):
                 m["applied_lateral"] += 1
-            elif action in (A_FASTER, A_SLOWER) or man.maneuver == cb.M_STOP:
+            elif action in (A_FASTER, A_SLOWER) or abs(float(ego.target_speed) - before) > 0.05:
                 m["applied_speed"] += 1
         _, _, terminated, truncated, info = env.step(action)
         t += dt
@@ -366,11 +367,21 @@ def _types():
     return _TYPES
 
 
-def apply_decision(ego, man, n_lanes: int) -> int:
-    """MANEUVER -> DiscreteMetaAction index (and the STOP setpoint).
-    CLL -> LANE_LEFT, CLR -> LANE_RIGHT, KLA -> FASTER, KLS -> IDLE, KLD -> SLOWER, STOP -> target speed 0.
-    A lane change is issued once: while highway-env already steers to cormp's target lane the
-    step is IDLE (re-issuing LANE_LEFT would move a second lane)."""
+# highway-env's speed controller: acceleration = (target_speed - speed) / TAU_S.
+TAU_S = 0.6
+
+
+def apply_decision(ego, man, n_lanes: int, longitudinal: str = "accel") -> int:
+    """MANEUVER -> DiscreteMetaAction index.
+
+    Lateral: CLL -> LANE_LEFT, CLR -> LANE_RIGHT, issued once: while highway-env already steers to
+    cormp's target lane the step is IDLE (re-issuing LANE_LEFT would move a second lane).
+    Longitudinal, longitudinal="discrete": KLA -> FASTER, KLS -> IDLE, KLD -> SLOWER, STOP -> target
+    speed 0 (the setpoint moves one grid step from the current speed, whatever cormp's command).
+    longitudinal="accel" (default): the setpoint is placed so that highway-env's speed controller
+    produces cormp's commanded acceleration (target = v + TAU_S * accel_cmd; STOP ends at 0), and the
+    action is IDLE, which keeps that setpoint. KLS follows a lead vehicle with a small deceleration,
+    for example, which IDLE alone would not."""
     cur = int(ego.lane_index[2])
     want = cur - int(man.target_lane_rel)  # cormp +1 (left) = highway-env index - 1
     have = int(ego.target_lane_index[2])
@@ -379,6 +390,13 @@ def apply_decision(ego, man, n_lanes: int) -> int:
             return A_LEFT
         if want > have:
             return A_RIGHT
+    if longitudinal == "accel":
+        tgt = max(0.0, float(ego.speed) + TAU_S * float(man.accel_cmd_mps2))
+        if man.maneuver == cb.M_STOP and float(ego.speed) < 0.5:
+            tgt = 0.0
+        ego.target_speed = tgt
+        ego.speed_index = ego.speed_to_index(tgt)
+        return A_IDLE
     if man.maneuver == cb.M_KLA:
         return A_FASTER
     if man.maneuver == cb.M_KLD:

@@ -65,7 +65,7 @@ def generate(kind: str, seed: int, out_dir: Path, end_s: float = 400.0) -> dict:
               "-b", "0", "-e", str(end_s), "-p", "1.2", "--fringe-factor", "5", "--seed", str(seed),
               "--validate", "--trip-attributes", 'departLane="best" departSpeed="max"'])
         _run([py, rt, "-n", str(net), "-o", str(out_dir / "ptrips.xml"), "-r", str(out_dir / "peds.rou.xml"),
-              "-b", "0", "-e", str(end_s), "-p", "1.0", "--pedestrians", "--prefix", "p",
+              "-b", "0", "-e", str(end_s), "-p", "2.0", "--pedestrians", "--prefix", "p",
               "--max-distance", "600", "--seed", str(seed)])
         routes = [out_dir / "cars.rou.xml", out_dir / "peds.rou.xml"]
     elif kind == "highway":
@@ -354,8 +354,13 @@ class SumoScene:
             pts = [self.to_ego(pose, x, y) for (x, y) in shape]
             xs = [p[0] for p in pts]
             ys = [p[1] for p in pts]
+            # The crossing's area: its centre line (kerb to kerb) widened by half its width along
+            # the ego's x axis; pedestrians waiting on the walking areas beyond the kerbs are
+            # objects, not on the crossing.
             xn, xf = min(xs) - 0.5 * w, max(xs) + 0.5 * w
-            yr, yl = min(ys) - 0.5 * w, max(ys) + 0.5 * w
+            yr, yl = min(ys) + 0.25, max(ys) - 0.25
+            if yl <= yr:
+                continue
             if xf < 0.0 or xn > 60.0 or yr > 4.0 or yl < -4.0:
                 continue
             # A crossing that runs along the ego's path is a sidewalk link, not across it.
@@ -444,6 +449,7 @@ def run(kind: str, seed: int, driver: str, planner: cb.Planner | None = None, wo
         speeding = False
         last_tls = None  # (tls id, state char, distance) of the previous step
         on_cross = set()
+        hit = set()
         prev_lane_edge = None
         for step in range(int(max_ego_s / STEP_S)):
             if ego not in traci.vehicle.getIDList():
@@ -475,7 +481,14 @@ def run(kind: str, seed: int, driver: str, planner: cb.Planner | None = None, wo
             m["steps"] += 1
             for col in traci.simulation.getCollisions():
                 if ego in (col.collider, col.victim):
-                    m["collision"] += 1
+                    # With collision.action "warn" an overlap persists: count each partner once.
+                    other = col.victim if col.collider == ego else col.collider
+                    if other not in hit:
+                        hit.add(other)
+                        m["collision"] += 1
+                        m.setdefault("collision_log", []).append(
+                            (round(traci.simulation.getTime() - t0, 1), other, col.type,
+                             round(traci.vehicle.getSpeed(ego), 1)))
             if ego not in traci.vehicle.getIDList():
                 m["arrived"] = int(ego in traci.simulation.getArrivedIDList())
                 break
