@@ -19,7 +19,9 @@
 
 #include "baselines.h"
 #include "compare.h"
+#include "cormp_command_msg_t.h"
 #include "cormp_ego_msg_t.h"
+#include "cormp_maneuver_msg_t.h"
 #include "cormp_objects_msg_t.h"
 #include "cormp_road_msg_t.h"
 #include "driver.h"
@@ -37,6 +39,8 @@ static cormp_objects_msg_t g_objs;
 static cormp_road_msg_t g_road;
 static uint8_t g_buf[65536];
 static char g_dir[512];
+
+static long file_bytes(const char *path, uint8_t **data);
 
 static const char *tmpdir(void)
 {
@@ -317,6 +321,11 @@ static void test_replay_accounts_for_every_event(void **state)
     while (cormp_eventlog_next(&g_rd, &ev) == 1) {
         if (strcmp(ev.channel, "CORMP_MANEUVER") == 0) {
             assert_int_equal(ev.utime, t0 + (int64_t)man * 100000);
+            static cormp_maneuver_msg_t mm;
+            assert_true(cormp_maneuver_msg_t_decode(ev.data, 0, ev.data_len, &mm) == ev.data_len);
+            assert_int_equal(mm.utime, ev.utime);
+            assert_int_equal(mm.compute_us, 0); /* deterministic replay: no wall clock */
+            assert_int_equal(mm.fallback, 0);
             man++;
         } else if (strcmp(ev.channel, "CORMP_STATUS") == 0) {
             status++;
@@ -381,6 +390,107 @@ static void test_replay_skips_long_gaps_and_falls_back_on_stale_input(void **sta
     assert_int_equal(g_rep.res.cycles, 10 + 29 + 10 + 10);
     assert_int_equal(g_rep.res.cycles + g_rep.res.skipped_cycles, (start[2] - start[0]) / 100000 + 10);
     assert_int_equal(g_rep.res.valid_cycles + g_rep.res.fallback_cycles, g_rep.res.cycles);
+}
+
+static void test_replay_applies_profile_command(void **state)
+{
+    (void)state;
+    char p[600];
+    path_in(p, sizeof p, "cmd.lcmlog");
+    assert_int_equal(cormp_eventlog_create(&g_wr, p), CORMP_OK);
+    for (int k = 0; k < 10; k++) {
+        int64_t t = 1000000 + k * 100000;
+        write_scene(t, k + 1);
+        if (k == 4) {
+            cormp_command_msg_t c;
+            memset(&c, 0, sizeof c);
+            c.utime = t;
+            c.seq = 1;
+            c.engage = -1;
+            c.profile = CORMP_PROFILE_AGGRESSIVE;
+            int n = cormp_command_msg_t_encode(g_buf, 0, (int)sizeof g_buf, &c);
+            assert_true(n > 0);
+            assert_int_equal(cormp_eventlog_write(&g_wr, "CORMP_COMMAND", t, g_buf, n), CORMP_OK);
+        }
+    }
+    assert_int_equal(cormp_eventlog_finish(&g_wr), CORMP_OK);
+    run_replay(p, NULL);
+    assert_int_equal(g_rep.res.ev.used, 31);
+    assert_int_equal(g_rep.ctx.params.profile, CORMP_PROFILE_AGGRESSIVE);
+    assert_int_equal(g_rep.out.profile, CORMP_PROFILE_AGGRESSIVE);
+}
+
+/* Damaged copies of a drive (bytes overwritten, cut, inserted, fake sync
+ * words): the replay never fails and accounts for every event it read. */
+static void test_hostile_logs_are_accounted_for(void **state)
+{
+    (void)state;
+    char p[600], q[600];
+    path_in(p, sizeof p, "clean.lcmlog");
+    path_in(q, sizeof q, "hostile.lcmlog");
+    cormp_synth_t s;
+    cormp_synth_default(&s);
+    s.duration_s = 5.0;
+    s.n_objects = 4;
+    assert_int_equal(cormp_synth_write(&s, p, NULL), CORMP_OK);
+    uint8_t *clean = NULL;
+    long n = file_bytes(p, &clean);
+    assert_true(n > 1000);
+    static uint8_t mut[1 << 20];
+    assert_true((size_t)n + 4096 < sizeof mut);
+    uint32_t rng = 12345;
+    uint64_t garbage = 0, truncated = 0, rejected = 0, resyncs = 0;
+    for (int variant = 0; variant < 40; variant++) {
+        memcpy(mut, clean, (size_t)n);
+        size_t len = (size_t)n;
+        int hits = 1 + variant % 17;
+        for (int h = 0; h < hits && len > 64; h++) {
+            rng = rng * 1664525u + 1013904223u;
+            size_t at = (rng >> 8) % (len - 8);
+            switch (variant % 4) {
+            case 0: mut[at] = (uint8_t)(rng >> 3); break;                 /* a byte overwritten */
+            case 1: len = at + 8; break;                                   /* cut */
+            case 2:                                                        /* 3 bytes inserted */
+                memmove(mut + at + 3, mut + at, len - at);
+                mut[at] = 0xA5;
+                mut[at + 1] = 0x5A;
+                mut[at + 2] = (uint8_t)rng;
+                len += 3;
+                break;
+            default:                                                       /* a fake sync word */
+                mut[at] = 0xED;
+                mut[at + 1] = 0xA1;
+                mut[at + 2] = 0xDA;
+                mut[at + 3] = 0x01;
+                break;
+            }
+        }
+        FILE *f = fopen(q, "wb");
+        assert_non_null(f);
+        assert_int_equal(fwrite(mut, 1, len, f), len);
+        fclose(f);
+        run_replay(q, NULL);
+        const cormp_replay_events_t *e = &g_rep.res.ev;
+        assert_int_equal(e->read, e->used + e->rejected + e->other_channels);
+        uint64_t by = 0;
+        for (int c = 0; c < CORMP_N_CHANNELS; c++) {
+            for (int r = 0; r < CORMP_N_RX_REASONS; r++) {
+                by += e->rejected_by[c][r];
+            }
+        }
+        assert_int_equal(by, e->rejected);
+        assert_true(e->read <= 153);
+        garbage += e->log.garbage_bytes;
+        truncated += e->log.truncated;
+        rejected += e->rejected;
+        resyncs += e->log.resyncs;
+    }
+    /* The damage was seen: the test exercised the reader's and adapter's paths. */
+    assert_true(garbage > 0);
+    assert_true(truncated > 0);
+    assert_true(rejected > 0);
+    assert_true(resyncs > 0);
+    free(clean);
 }
 
 /* ---- determinism ---- */
@@ -747,6 +857,8 @@ int main(void)
         cmocka_unit_test(test_replay_accounts_for_every_event),
         cmocka_unit_test(test_replay_empty_and_garbage_log),
         cmocka_unit_test(test_replay_skips_long_gaps_and_falls_back_on_stale_input),
+        cmocka_unit_test(test_replay_applies_profile_command),
+        cmocka_unit_test(test_hostile_logs_are_accounted_for),
         cmocka_unit_test(test_replay_twice_gives_identical_bytes),
         cmocka_unit_test(test_scripted_lane_change_left_is_one_cll),
         cmocka_unit_test(test_driver_wobble_on_the_line_is_no_lane_change),
