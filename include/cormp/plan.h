@@ -105,6 +105,7 @@ typedef struct {
 /* Samples of one predicted trajectory: horizon_s / dt_s + 1 must not exceed
  * this (cormp_params_validate checks it), e.g. 4 s at 0.05 s or 8 s at 0.1 s. */
 #define CORMP_MAX_SAMPLES 81
+#define CORMP_PATH_TAB 32
 
 /* Scratch of one cycle, kept in the context so that cormp_step never uses the
  * heap and only a little stack. Private: layout may change between versions. */
@@ -135,6 +136,8 @@ typedef struct {
     double a_lon_peak_mps2;
     double mu_safety;             /* safety resource, computed with the collision/TTC pass */
     double slope_max;             /* steepest |dy/dx| of the lateral transition */
+    double path_smax_m;           /* extent of the path table used for meeting points */
+    double ytab[CORMP_PATH_TAB + 1]; /* path y at s = j * path_smax_m / CORMP_PATH_TAB */
     int8_t target_lane;           /* world.lane index the maneuver drives to */
     uint8_t dyn_fail;             /* the profile could not meet its goal within the hard bounds */
 } cormp_traj_t;

@@ -59,6 +59,15 @@ static int crossing_forbidden(uint8_t mark)
     return mark == CORMP_MARK_SOLID || mark == CORMP_MARK_DOUBLE || mark == CORMP_MARK_ROAD_EDGE;
 }
 
+static inline double rss(const cormp_params_t *p, double v_rear, double v_front)
+{
+    double rho = p->rss_response_s;
+    double vr = v_rear + rho * p->rss_accel_max_mps2;
+    double d = v_rear * rho + 0.5 * p->rss_accel_max_mps2 * rho * rho + vr * vr / (2.0 * p->rss_brake_min_mps2) -
+               v_front * v_front / (2.0 * p->rss_brake_max_mps2);
+    return d > 0.0 ? d : 0.0;
+}
+
 double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front)
 {
     double rho = p->rss_response_s;
@@ -79,10 +88,14 @@ static double follow_accel(const cormp_params_t *p, double v, double gap, double
     return a;
 }
 
+#define PATH_TAB CORMP_PATH_TAB /* samples of the path table used for meeting points */
+
 typedef struct {
     const cormp_lane_t *l0, *lt;
     double off0, D;
     double m0; /* slope of the ego's heading relative to its lane, tan(heading_rad) */
+    double s_max, inv_ds;
+    double tab[PATH_TAB + 1]; /* y at s = j * s_max / PATH_TAB */
 } path_t;
 
 static double beta(double u)
@@ -110,6 +123,34 @@ static double path_ddy(const path_t *pa, double s)
     double hdd = (u < 1.0) ? pa->m0 * (6.0 * u - 4.0) / D : 0.0;
     double dlt = cormp_lane_y(pa->lt, s) - cormp_lane_y(pa->l0, s);
     return (1.0 - b) * cormp_lane_ddy(pa->l0, s) + b * cormp_lane_ddy(pa->lt, s) + (dlt - pa->off0) * bdd + hdd;
+}
+
+/* Tabulate the path up to s_max (linear interpolation between samples, y
+ * held beyond): meeting points are looked up for every object at every
+ * sample, where evaluating the lane polynomials each time would dominate. */
+static void path_table(path_t *pa, double s_max)
+{
+    int j;
+    pa->s_max = cormp_max(s_max, 1.0);
+    pa->inv_ds = (double)PATH_TAB / pa->s_max;
+    for (j = 0; j <= PATH_TAB; j++) {
+        pa->tab[j] = path_y(pa, (double)j * pa->s_max / (double)PATH_TAB);
+    }
+}
+
+static double path_y_fast(const path_t *pa, double s)
+{
+    double f = s * pa->inv_ds;
+    int j;
+    if (f <= 0.0) {
+        return pa->tab[0];
+    }
+    if (f >= (double)PATH_TAB) {
+        return pa->tab[PATH_TAB];
+    }
+    j = (int)f;
+    f -= (double)j;
+    return pa->tab[j] + f * (pa->tab[j + 1] - pa->tab[j]);
 }
 
 static void fill_path(const path_t *pa, cormp_traj_t *tr, int n)
@@ -166,7 +207,7 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         }
         g = dx - pr->hx - hx_e;
         if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
-            double y_meet = path_y(path, s + cormp_max(g, 0.0));
+            double y_meet = path_y_fast(path, s + cormp_max(g, 0.0));
             if (fabs(pr->y[k] - y_meet) >= pr->hy + hy_e) {
                 continue;
             }
@@ -327,6 +368,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
     fill_path(&path, tr, n);
+    path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
     nc = lead_candidates(p, w, sc, tr, n, idx);
 
     if (m == CORMP_M_KLD) {
@@ -355,7 +397,16 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         } else {
             double d = xs - hx_e;
             int it;
+            double a0 = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
             pf.b_stop = d > 0.05 ? v0 * v0 / (2.0 * d) : -p->a_min_mps2;
+            /* first guess with the jerk-limited ramp: reaching -b from a0 takes
+             * t_r = (a0 + b) / |jerk_min|, about v t_r / 2 of extra distance */
+            for (it = 0; it < 2 && d > 0.05; it++) {
+                double tr_s = cormp_max(0.0, a0 + pf.b_stop) / -p->jerk_min_mps3;
+                double d_eff = cormp_max(d - 0.5 * v0 * tr_s, 0.25 * d);
+                pf.b_stop = v0 * v0 / (2.0 * d_eff);
+            }
+            pf.b_stop = cormp_min(pf.b_stop, -p->a_min_mps2);
             for (it = 0; it < CORMP_STOP_ITER; it++) {
                 double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
                 if (end <= d + 0.05 || d <= 0.05) {
@@ -365,7 +416,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
                     tr->dyn_fail = 1;
                     break;
                 }
-                pf.b_stop = cormp_min(-p->a_min_mps2, pf.b_stop * 1.25 + 0.1);
+                /* overshoot: scale by the ratio of distances (plus a step) */
+                pf.b_stop = cormp_min(-p->a_min_mps2, pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
             }
             if (it == CORMP_STOP_ITER) {
                 double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
@@ -394,13 +446,21 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     tr->lc_dist_m = D;
     path.D = D;
     fill_path(&path, tr, n);
+    tr->path_smax_m = cormp_max(D, tr->s[n - 1] + p->crowd_ahead_m + 60.0);
+    path_table(&path, tr->path_smax_m);
+    memcpy(tr->ytab, path.tab, sizeof tr->ytab);
     {
         double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
         for (k = 0; k < n; k++) {
             alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&path, tr->s[k])));
-            tr->lane[k] = (int8_t)cormp_lane_at(w, tr->s[k], tr->y[k]);
+            if (target_lane == sc->ego_lane && tr->s[k] <= l0->x_end_m &&
+                fabs(tr->y[k] - cormp_lane_y(l0, tr->s[k])) <= 0.5 * l0->width_m) {
+                tr->lane[k] = (int8_t)target_lane; /* keep-lane: still in its lane */
+            } else {
+                tr->lane[k] = (int8_t)cormp_lane_at(w, tr->s[k], tr->y[k]);
+            }
         }
         tr->a_lat_peak_mps2 = alat;
     }
@@ -570,7 +630,7 @@ static double ttc_of(double gap, double c, double d)
 static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, cormp_traj_t *tr,
                         cormp_eval_t *ev)
 {
-    int i, k, n = (int)sc->n_samples, collide = 0;
+    int i, k, n = (int)sc->n_samples, collide = 0, curved;
     double hx_e = 0.5 * w->ego.length_m;
     double hy_e = 0.5 * w->ego.width_m + (is_lateral(m) ? hx_e * tr->slope_max : 0.0);
     double ylo = tr->y[0], yhi = tr->y[0], T = (double)(n - 1) * p->dt_s;
@@ -582,9 +642,25 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     path.off0 = -cormp_lane_y(path.l0, 0.0);
     path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
     path.D = tr->lc_dist_m;
+    path.s_max = tr->path_smax_m;
+    path.inv_ds = (double)PATH_TAB / path.s_max;
+    memcpy(path.tab, tr->ytab, sizeof path.tab);
+    {
+        /* a path that stays within 5 cm laterally: the meeting point is
+         * where the ego is now, no table lookup needed */
+        double tlo = path.tab[0], thi = path.tab[0];
+        for (k = 1; k <= PATH_TAB; k++) {
+            tlo = cormp_min(tlo, path.tab[k]);
+            thi = cormp_max(thi, path.tab[k]);
+        }
+        curved = thi - tlo > 0.05;
+    }
+    double v_hi = tr->v[0], v_lo = tr->v[0];
     for (k = 1; k < n; k++) {
         ylo = cormp_min(ylo, tr->y[k]);
         yhi = cormp_max(yhi, tr->y[k]);
+        v_hi = cormp_max(v_hi, tr->v[k]);
+        v_lo = cormp_min(v_lo, tr->v[k]);
     }
     for (i = 0; i < (int)sc->n_pred; i++) {
         const cormp_pred_t *pr = &sc->pred[i];
@@ -593,16 +669,28 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         if (sep > margin + unc_max) {
             continue;
         }
+        /* Longitudinal bounds beyond which a sample adds nothing: mu_lon = 1
+         * (gap over the largest RSS distance in play), TTC above its limit,
+         * no overlap. */
+        double vo = cormp_max(0.0, pr->vx);
+        double far_ahead = cormp_max(rss(p, v_hi, vo), p->ttc_min_s * (v_hi - pr->vx));
+        double far_behind = cormp_max(rss(p, vo, v_lo), p->ttc_min_s * (pr->vx - v_lo));
+        far_ahead = cormp_max(far_ahead, p->inflate_lon_m) + unc_max;
+        far_behind = cormp_max(far_behind, p->inflate_lon_m) + unc_max;
         for (k = 0; k < n; k++) {
             double unc = pr->unc0_m + p->growth_mps * (double)k * p->dt_s;
             double dx = pr->x[k] - tr->s[k];
             double lonc = fabs(dx) - pr->hx - hx_e;
-            double latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
-            double lat_meet = latc, mu_lat;
-            if (dx > 0.0) {
+            double latc, lat_meet, mu_lat;
+            if (lonc > (dx > 0.0 ? far_ahead : far_behind)) {
+                continue;
+            }
+            latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+            lat_meet = latc;
+            if (dx > 0.0 && curved) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
-                double ym = path_y(&path, tr->s[k] + cormp_max(lonc, 0.0));
+                double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
                 lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
             }
             mu_lat = cormp_clamp((lat_meet - unc) / p->safe_lat_m, 0.0, 1.0);
@@ -626,9 +714,10 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             }
             if (mu_lat < 1.0) {
                 double gap = lonc - unc, d, mu_lon;
-                d = dx > 0.0 ? cormp_rss_distance(p, tr->v[k], cormp_max(0.0, pr->vx))
-                             : cormp_rss_distance(p, cormp_max(0.0, pr->vx), tr->v[k]);
-                mu_lon = cormp_mu_safety_pair(p, gap, d, lat_meet - unc);
+                d = dx > 0.0 ? rss(p, tr->v[k], vo) : rss(p, vo, tr->v[k]);
+                /* cormp_mu_safety_pair, inlined */
+                mu_lon = gap <= 0.0 ? 0.0 : (d <= 0.0 ? 1.0 : cormp_min(1.0, gap / d));
+                mu_lon = cormp_max(mu_lon, mu_lat);
                 safety = cormp_min(safety, mu_lon);
             }
         }

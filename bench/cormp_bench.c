@@ -1,0 +1,246 @@
+/*
+ * cormp-bench: time cormp_step on generated scenes of 8, 32 and 64 objects.
+ *
+ *   cormp-bench [--cycles N] [--objects K] [--cpu C] [--warmup W]
+ *
+ * Each scene is a three-lane road (limit 25 m/s) with K objects drawn by a
+ * fixed-seed generator: cars, trucks and motorbikes in the three lanes and in
+ * a fourth far lane, static objects, pedestrians near a crosswalk, spread
+ * from 80 m behind to 200 m ahead; a traffic light; the ego at 20 m/s. Between
+ * cycles the objects move at their velocity and are wrapped back into the
+ * window, so every cycle sees a different, equally busy scene. The clock is
+ * read here, around cormp_step only (the core never reads a clock).
+ * Prints per-cycle median, p99 and max in microseconds for each size.
+ */
+#define _GNU_SOURCE
+#include <math.h>
+#include <sched.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cormp/cormp.h"
+
+#define MAX_CYCLES 100000
+
+static cormp_ctx_t ctx;
+static cormp_world_t world;
+static cormp_output_t out;
+static double samples[MAX_CYCLES];
+
+static uint32_t rng_state;
+
+static uint32_t rng(void)
+{
+    rng_state = rng_state * 1664525u + 1013904223u;
+    return rng_state >> 8;
+}
+
+static double uni(double lo, double hi)
+{
+    return lo + (hi - lo) * (double)(rng() & 0xFFFFu) / 65535.0;
+}
+
+static void make_scene(int n_obj)
+{
+    int i;
+    cormp_world_clear(&world);
+    world.ego.speed_mps = 20.0;
+    world.ego.length_m = 4.6;
+    world.ego.width_m = 1.9;
+    world.n_lane = 4;
+    for (i = 0; i < 4; i++) {
+        cormp_lane_t *l = &world.lane[i];
+        l->id = 10 + i;
+        l->rel_index = (int8_t)(i - 1);
+        l->c[0] = 3.5 * (double)(i - 1);
+        l->c[2] = 1e-5; /* a gentle curve */
+        l->x_start_m = -150.0;
+        l->x_end_m = 400.0;
+        l->width_m = 3.5;
+        l->speed_limit_mps = 25.0;
+        l->mark_left = i == 3 ? CORMP_MARK_ROAD_EDGE : CORMP_MARK_DASHED;
+        l->mark_right = i == 0 ? CORMP_MARK_ROAD_EDGE : CORMP_MARK_DASHED;
+    }
+    world.n_light = 1;
+    world.light[0].lane_id = 11;
+    world.light[0].state = CORMP_LIGHT_GREEN;
+    world.light[0].stop_line_x_m = 150.0;
+    world.n_crosswalk = 1;
+    world.crosswalk[0].x_near_m = 160.0;
+    world.crosswalk[0].x_far_m = 164.0;
+    world.crosswalk[0].y_right_m = -6.0;
+    world.crosswalk[0].y_left_m = 9.0;
+    world.n_obj = (uint16_t)n_obj;
+    for (i = 0; i < n_obj; i++) {
+        cormp_object_t *o = &world.obj[i];
+        uint32_t kind = rng() % 10u;
+        int lane = (int)(rng() % 4u) - 1;
+        memset(o, 0, sizeof *o);
+        o->id = (uint32_t)(i + 1);
+        o->exist_prob = uni(0.5, 1.0);
+        o->pos_std_m = uni(0.05, 0.4);
+        o->x_m = uni(-80.0, 200.0);
+        o->y_m = 3.5 * (double)lane + uni(-0.4, 0.4);
+        if (lane == 0 && o->x_m > -25.0 && o->x_m < 40.0) {
+            o->x_m += 65.0; /* keep the ego's own lane clear around it */
+        }
+        o->length_m = 4.5;
+        o->width_m = 1.8;
+        if (kind < 6) {
+            o->cls = CORMP_CLASS_CAR;
+            o->vx_mps = uni(12.0, 28.0);
+            o->vy_mps = (kind == 0) ? uni(-0.8, 0.8) : 0.0; /* some change lanes */
+        } else if (kind == 6) {
+            o->cls = CORMP_CLASS_TRUCK;
+            o->length_m = 12.0;
+            o->width_m = 2.5;
+            o->vx_mps = uni(10.0, 22.0);
+        } else if (kind == 7) {
+            o->cls = CORMP_CLASS_MOTORBIKE;
+            o->width_m = 0.8;
+            o->length_m = 2.2;
+            o->vx_mps = uni(15.0, 30.0);
+        } else if (kind == 8) {
+            o->cls = CORMP_CLASS_STATIC;
+            o->x_m = uni(120.0, 200.0);
+        } else {
+            o->cls = CORMP_CLASS_PEDESTRIAN;
+            o->length_m = 0.6;
+            o->width_m = 0.6;
+            o->x_m = uni(158.0, 166.0);
+            o->y_m = uni(-9.0, 12.0);
+            o->vy_mps = uni(-1.4, 1.4);
+        }
+    }
+}
+
+/* Move the scene on by one cycle, keeping the objects in the window. */
+static void advance(double dt)
+{
+    int i;
+    for (i = 0; i < (int)world.n_obj; i++) {
+        cormp_object_t *o = &world.obj[i];
+        if (o->cls != CORMP_CLASS_PEDESTRIAN) {
+            o->x_m += (o->vx_mps - world.ego.speed_mps) * dt; /* pedestrians stay at the crosswalk */
+        }
+        o->y_m += o->vy_mps * dt;
+        if (o->x_m < -80.0) {
+            o->x_m += 280.0;
+        } else if (o->x_m > 200.0) {
+            o->x_m -= 280.0;
+        }
+        if (fabs(o->y_m) < 2.0 && o->x_m > -25.0 && o->x_m < 40.0 && o->cls != CORMP_CLASS_PEDESTRIAN) {
+            /* about to run into the ego, which does not move in this bench:
+             * send it back to the far end of the window it came from */
+            o->x_m = o->vx_mps < world.ego.speed_mps ? 200.0 : -80.0;
+        }
+        if (o->y_m > 12.0 || o->y_m < -9.0) {
+            o->vy_mps = -o->vy_mps;
+        }
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int run(int n_obj, int cycles, int warmup)
+{
+    cormp_params_t p;
+    int i, k, n_inter = 0, fb = 0;
+    int64_t t_us = 1000000;
+    cormp_params_default(&p);
+    if (cormp_init(&ctx, &p) != CORMP_OK) {
+        fprintf(stderr, "cormp-bench: init failed\n");
+        return 1;
+    }
+    rng_state = 12345u + (uint32_t)n_obj;
+    make_scene(n_obj);
+    for (i = -warmup; i < cycles; i++) {
+        double t0, t1;
+        cormp_status_t st;
+        t_us += 100000;
+        t0 = now_s();
+        st = cormp_step(&ctx, &world, t_us, &out);
+        t1 = now_s();
+        if (st != CORMP_OK) {
+            fprintf(stderr, "cormp-bench: step failed: %s\n", cormp_status_str(st));
+            return 1;
+        }
+        if (i >= 0) {
+            samples[i] = (t1 - t0) * 1e6;
+            n_inter += out.n_interacting;
+            fb += out.fallback != CORMP_FB_NONE;
+            if (getenv("CORMP_BENCH_EXPLAIN") != NULL && out.fallback != CORMP_FB_NONE && fb < 4) {
+                char buf[600];
+                (void)cormp_explain(&out, buf, (int)sizeof buf);
+                fprintf(stderr, "cycle %d: %s\n", i, buf);
+            }
+        }
+        advance(0.1);
+    }
+    qsort(samples, (size_t)cycles, sizeof samples[0], cmp_double);
+    k = (int)((double)cycles * 0.99);
+    if (k >= cycles) {
+        k = cycles - 1;
+    }
+    printf("objects %2d  cycles %d  interacting(mean) %5.1f  median %7.2f us  p99 %7.2f us  max %7.2f us"
+           "  fallbacks %d\n",
+           n_obj, cycles, (double)n_inter / (double)cycles, samples[cycles / 2], samples[k], samples[cycles - 1], fb);
+    return 0;
+}
+
+static void usage(void)
+{
+    puts("usage: cormp-bench [--cycles N (default 5000)] [--objects K (default: 8, 32 and 64)]\n"
+         "                   [--warmup W (default 100)] [--cpu C (pin to one core)]\n"
+         "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds.");
+}
+
+int main(int argc, char **argv)
+{
+    int cycles = 5000, warmup = 100, objects = 0, i, cpu = -1;
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--cycles") == 0 && i + 1 < argc) {
+            cycles = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--objects") == 0 && i + 1 < argc) {
+            objects = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--warmup") == 0 && i + 1 < argc) {
+            warmup = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--cpu") == 0 && i + 1 < argc) {
+            cpu = atoi(argv[++i]);
+        } else {
+            usage();
+            return strcmp(argv[i], "--help") == 0 ? 0 : 2;
+        }
+    }
+    if (cycles < 1 || cycles > MAX_CYCLES || warmup < 0 || objects < 0 || objects > CORMP_MAX_OBJECTS) {
+        fprintf(stderr, "cormp-bench: --cycles must be 1..%d, --objects 0..%d\n", MAX_CYCLES, CORMP_MAX_OBJECTS);
+        return 2;
+    }
+    if (cpu >= 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET((size_t)cpu, &set);
+        if (sched_setaffinity(0, sizeof set, &set) != 0) {
+            perror("cormp-bench: sched_setaffinity");
+            return 1;
+        }
+    }
+    if (objects > 0) {
+        return run(objects, cycles, warmup);
+    }
+    return run(8, cycles, warmup) || run(32, cycles, warmup) || run(64, cycles, warmup);
+}
