@@ -15,3 +15,9 @@ install(TARGETS cormpd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/config/cormpd.ini DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/cormp)
 configure_file(${PROJECT_SOURCE_DIR}/config/cormpd.service.in ${CMAKE_CURRENT_BINARY_DIR}/cormpd.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cormpd.service DESTINATION lib/systemd/system)
+
+# cormpd-bench: the real daemon over udpm with a 20 Hz publisher; prints
+# tick-to-received latency, perception age, tick jitter and RSS.
+add_executable(cormpd-bench bench.c)
+target_link_libraries(cormpd-bench PRIVATE cormp_lcm cormp_core ${LCM_LIBRARY} cormp_warnings)
+add_dependencies(cormpd-bench cormpd)

@@ -24,6 +24,8 @@ typedef enum {
     K_URL,
     K_QUEUE,
     K_ENGAGED,
+    K_RT_PRIO,
+    K_LOCK_MEM,
     K_CHANNEL,  /* adapter.name[arg] */
     K_OUT_MANEUVER,
     K_OUT_STATUS,
@@ -78,6 +80,11 @@ static const cfg_key_t k_keys[] = {
 
     {{"daemon", "rate_hz", "planning rate, Hz [1, 50] (default 10)"}, K_RATE, 0, 0},
     {{"daemon", "start_engaged", "engaged at start (default false)"}, K_ENGAGED, 0, 0},
+    {{"daemon", "rt_priority", "SCHED_FIFO priority 1..99 for the planning loop, 0 = off (default 0; needs "
+                               "CAP_SYS_NICE)"},
+     K_RT_PRIO, 0, 0},
+    {{"daemon", "lock_memory", "mlockall() all pages before the loop (default false; needs CAP_IPC_LOCK)"},
+     K_LOCK_MEM, 0, 0},
 
     {{"planner", "profile", "regular | aggressive | fuel_efficient | custom (default regular)"}, K_PROFILE,
      0, 0},
@@ -375,6 +382,20 @@ cormp_status_t cormpd_config_set(cormpd_config_t *c, const char *section, const 
             return fail(err, errlen, "%s: '%s' is not true or false", key, value);
         }
         return CORMP_OK;
+    case K_RT_PRIO:
+        if (!parse_long(value, &l)) {
+            return fail(err, errlen, "%s: '%s' is not an integer", key, value);
+        }
+        if (l < 0 || l > 99) {
+            return fail(err, errlen, "%s: %ld is out of range [0, 99]", key, l);
+        }
+        c->rt_priority = (int)l;
+        return CORMP_OK;
+    case K_LOCK_MEM:
+        if (!parse_bool(value, &c->lock_memory)) {
+            return fail(err, errlen, "%s: '%s' is not true or false", key, value);
+        }
+        return CORMP_OK;
     case K_CHANNEL:
     case K_OUT_MANEUVER:
     case K_OUT_STATUS:
@@ -531,6 +552,12 @@ void cormpd_config_print(const cormpd_config_t *c, void *file)
             break;
         case K_ENGAGED:
             fprintf(f, "%s\n", bool_str(c->start_engaged));
+            break;
+        case K_RT_PRIO:
+            fprintf(f, "%d\n", c->rt_priority);
+            break;
+        case K_LOCK_MEM:
+            fprintf(f, "%s\n", bool_str(c->lock_memory));
             break;
         case K_CHANNEL:
             fprintf(f, "%s\n", c->adapter.name[k->arg]);

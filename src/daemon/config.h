@@ -5,7 +5,7 @@
  *   [lcm]     url, queue_capacity, channel_ego ... channel_command,
  *             channel_maneuver, channel_status
  *   [inputs]  stale_<channel>_ms, require_<channel>, max_future_ms
- *   [daemon]  rate_hz, start_engaged
+ *   [daemon]  rate_hz, start_engaged, rt_priority, lock_memory
  *   [planner] profile, rank, horizon_s and every other cormp_params_t field
  *
  * Defaults < config file < flags. Every value is checked when it is set
@@ -28,6 +28,8 @@ typedef struct {
     char url[CORMPD_URL_MAX];
     int queue_capacity;              /* LCM subscription queue per channel, messages; default 1000 */
     uint8_t start_engaged;           /* default 0: engage through the command channel */
+    int rt_priority;                 /* SCHED_FIFO priority 1..99 for the loop, 0 = normal scheduling (default) */
+    uint8_t lock_memory;             /* mlockall() before the loop, default 0 */
     cormp_adapter_config_t adapter;
     cormp_params_t params;
 } cormpd_config_t;

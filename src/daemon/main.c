@@ -5,11 +5,14 @@
  * bad command line or configuration, 1 when LCM cannot start.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "config.h"
 #include "daemon.h"
@@ -193,6 +196,22 @@ int main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
 
+    /* Before LCM starts, so that its receive thread inherits the policy. */
+    if (g_cfg.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        fprintf(stderr, "cormpd: lock_memory: mlockall failed: %s (needs CAP_IPC_LOCK or a higher "
+                        "RLIMIT_MEMLOCK; or set lock_memory = false)\n", strerror(errno));
+        return 1;
+    }
+    if (g_cfg.rt_priority > 0) {
+        struct sched_param sp;
+        memset(&sp, 0, sizeof sp);
+        sp.sched_priority = g_cfg.rt_priority;
+        if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+            fprintf(stderr, "cormpd: rt_priority %d: SCHED_FIFO refused: %s (needs CAP_SYS_NICE, e.g. systemd "
+                            "CPUSchedulingPolicy=fifo; or set rt_priority = 0)\n", g_cfg.rt_priority, strerror(errno));
+            return 1;
+        }
+    }
     st = cormpd_open(&g_daemon, &g_cfg, err, sizeof err);
     if (st != CORMP_OK) {
         fprintf(stderr, "cormpd: %s\n", err);
