@@ -247,7 +247,7 @@ typedef struct {
 static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                        const cormp_eval_t *e, traj_terms_t *t)
 {
-    double u_tab[PATH_SAMPLES + 1], s_tab[PATH_SAMPLES + 1];
+    double u_tab[PATH_SAMPLES + 1] = {0}, s_tab[PATH_SAMPLES + 1] = {0};
     double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
     for (int k = 0; k <= PATH_SAMPLES; k++) {
         double u = (double)k / PATH_SAMPLES;

@@ -99,7 +99,7 @@ static void put_num(line_t *l, double v, int json, int dec)
     put_i64(l, q / scale);
     int64_t frac = q % scale;
     if (frac != 0) {
-        char d[8];
+        char d[8] = {0};
         int nd = dec == 4 ? 4 : 6;
         for (int k = nd - 1; k >= 0; k--) {
             d[k] = (char)('0' + (int)(frac % 10));
@@ -295,7 +295,7 @@ void cormp_out_csv(FILE *f, const cormp_cycle_rec_t *r)
 static void jstr(FILE *f, const char *s)
 {
     fputc('"', f);
-    for (size_t i = 0; s[i] != '\0' && i < 4096; i++) {
+    for (size_t i = 0; i < 4096 && s[i] != '\0'; i++) {
         unsigned char c = (unsigned char)s[i];
         if (c == '"' || c == '\\') {
             fputc('\\', f);

@@ -83,7 +83,7 @@ cormp_status_t cormp_synth_write(const cormp_synth_t *s, const char *path, uint6
     /* Object i keeps to one side of the ego (ahead or behind, 25..145 m away)
      * and drifts around its place: rel(t) = base + amp sin(w t + phase), so
      * traffic moves relative to the ego but never drives through it. */
-    double base[64], amp[64], omega[64], phase[64];
+    double base[64] = {0}, amp[64] = {0}, omega[64] = {0}, phase[64] = {0};
     uint32_t rng = s->seed;
     for (int i = 0; i < s->n_objects; i++) {
         int slot = i / s->n_lanes;
