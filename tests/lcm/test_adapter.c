@@ -546,6 +546,48 @@ static void test_encode_maneuver_round_trip(void **state)
     assert_int_equal(cormp_adapter_encode_maneuver(&ad, NULL, &meta, buf, n), CORMP_ERR_NULL);
 }
 
+static void test_decode_outputs_for_tools(void **state)
+{
+    static cormp_output_t out, back;
+    static cormp_maneuver_msg_t m;
+    static cormp_status_msg_t st;
+    cormp_maneuver_meta_t meta;
+    cormp_status_info_t info;
+    int n;
+    (void)state;
+    memset(&out, 0, sizeof out);
+    memset(&meta, 0, sizeof meta);
+    out.cycle = 9;
+    out.maneuver = CORMP_M_KLD;
+    out.runner_up = -1;
+    out.target_lane_id = 7;
+    out.weights[CORMP_R_SAFETY] = 0.4;
+    out.eval[CORMP_M_CLL].reject = CORMP_REJ_SOLID_LINE;
+    out.eval[CORMP_M_KLD].feasible = 1;
+    out.eval[CORMP_M_KLD].state[CORMP_R_COMFORT] = CORMP_S_THREATENED;
+    n = cormp_adapter_encode_maneuver(&ad, &out, &meta, buf, CORMP_MANEUVER_MAX_BYTES);
+    assert_int_equal(cormp_adapter_decode_maneuver(buf, n, &m), CORMP_OK);
+    cormp_adapter_maneuver_to_output(&m, &back);
+    assert_int_equal(back.cycle, 9);
+    assert_int_equal(back.maneuver, CORMP_M_KLD);
+    assert_int_equal(back.runner_up, -1);
+    assert_int_equal(back.target_lane_id, 7);
+    assert_true(back.weights[CORMP_R_SAFETY] == 0.4);
+    assert_int_equal(back.eval[CORMP_M_CLL].reject, CORMP_REJ_SOLID_LINE);
+    assert_int_equal(back.eval[CORMP_M_KLD].state[CORMP_R_COMFORT], CORMP_S_THREATENED);
+    /* wrong type, truncated, trailing bytes */
+    assert_int_equal(cormp_adapter_decode_status(buf, n, &st), CORMP_ERR_DECODE);
+    assert_int_equal(cormp_adapter_decode_maneuver(buf, n - 1, &m), CORMP_ERR_DECODE);
+    buf[n] = 0;
+    assert_int_equal(cormp_adapter_decode_maneuver(buf, n + 1, &m), CORMP_ERR_DECODE);
+    memset(&info, 0, sizeof info);
+    info.overruns = 4;
+    n = cormp_adapter_encode_status(&ad, &info, buf, CORMP_STATUS_MAX_BYTES);
+    assert_int_equal(cormp_adapter_decode_status(buf, n, &st), CORMP_OK);
+    assert_int_equal(st.overruns, 4);
+    assert_int_equal(cormp_adapter_decode_maneuver(buf, n, &m), CORMP_ERR_DECODE);
+}
+
 static void test_encode_status_counters(void **state)
 {
     static cormp_status_msg_t m;
@@ -611,6 +653,7 @@ int main(void)
         T(test_command_taken_once_newest_wins),
         T(test_encode_maneuver_round_trip),
         T(test_encode_status_counters),
+        T(test_decode_outputs_for_tools),
     };
     return cmocka_run_group_tests_name("lcm_adapter", tests, NULL, NULL);
 }
