@@ -47,71 +47,121 @@ typedef enum {
     CORMP_AP_COUNT = 2
 } cormp_ap_policy_t;
 
+/*
+ * Every parameter, its unit, what it does and where its default comes from.
+ * "DESIGN" is the project's design table (section 2); formulas are those the
+ * core applies (src/core/<phase>.c repeats them next to the code).
+ */
 typedef struct {
-    /* timing */
-    double rate_hz;              /* cycle rate, [1, 50], default 10 */
-    double horizon_s;            /* prediction horizon, [3, 5], default 4 */
-    double dt_s;                 /* prediction step, (0, 0.5], default 0.1 */
+    /* ---- timing ---- */
+    double rate_hz;              /* Hz, [1, 50], default 10: the caller's cycle rate (the daemon's loop; the
+                                    core only stores it). Autoware and Apollo planners run at 10 Hz. */
+    double horizon_s;            /* s, [3, 5], default 4: prediction horizon T of every trajectory.
+                                    Paper: tactical horizon 3-5 s. */
+    double dt_s;                 /* s, (0, 0.5], default 0.1: sample step; horizon_s / dt_s + 1 must not
+                                    exceed CORMP_MAX_SAMPLES (81). */
 
-    /* feasibility: collision and TTC */
-    double ttc_min_s;            /* hard TTC limit, default 2.0 */
-    double inflate_lon_m;        /* footprint inflation, each end, default 0.5 */
-    double inflate_lat_m;        /* footprint inflation, each side, default 0.3 */
-    double min_exist_prob;       /* objects below are ignored, default 0.3 */
-    double sigma_k;              /* footprints grow by sigma_k * pos_std_m, default 2 */
-    double growth_mps;           /* footprints grow by growth_mps * t (prediction uncertainty), default 0.1 */
+    /* ---- feasibility: collision and TTC (identification.c) ---- */
+    double ttc_min_s;            /* s, default 2.0: a maneuver is rejected TTC when, at any sample, an object
+                                    laterally in its path (footprints + inflate_lat_m) has
+                                    TTC = modified TTC (gap, closing speed, the ego's own braking) below this.
+                                    SUMO's safety device flags TTC < 3 s; 2 s is the hard limit. */
+    double inflate_lon_m;        /* m, default 0.5: object footprints grow by this at each end for the
+                                    collision test; also the margin before a stop line or crosswalk. */
+    double inflate_lat_m;        /* m, default 0.3: object footprints grow by this at each side (collision
+                                    test; lateral overlap for TTC and lead detection). DESIGN. */
+    double min_exist_prob;       /* [0, 1], default 0.3: objects with a lower existence probability are
+                                    ignored (not selected, not counted). */
+    double sigma_k;              /* -, default 2: footprints grow by sigma_k * pos_std_m (2-sigma) in the
+                                    collision test and gaps shrink by it in the safety resource. */
+    double growth_mps;           /* m/s, default 0.1: and by growth_mps * t (prediction uncertainty growing
+                                    with the look-ahead time t). */
 
-    /* safety resource: RSS longitudinal safe distance */
-    double rss_response_s;       /* default 0.75 */
-    double rss_accel_max_mps2;   /* default 3.5 */
-    double rss_brake_min_mps2;   /* default 4 */
-    double rss_brake_max_mps2;   /* default 8 */
-    double safe_lat_m;           /* lateral clearance at which lateral safety is full, default 1.0 */
-    double time_gap_s;           /* desired time gap to a lead vehicle, default 1.5 */
-    double standstill_gap_m;     /* gap kept to a stopped lead or obstacle, default 4 */
+    /* ---- safety resource: RSS (evaluation.c, computed in identification.c) ---- */
+    double rss_response_s;       /* s, default 0.75 (ad-rss-lib tests use 0.5-1): rho in
+                                    d_RSS = v_r rho + a_acc rho^2 / 2 + (v_r + rho a_acc)^2 / (2 b_min)
+                                            - v_f^2 / (2 b_max), d_RSS >= 0; v_r the rear, v_f the front vehicle. */
+    double rss_accel_max_mps2;   /* m/s^2, default 3.5 (ad-rss-lib): a_acc, rear vehicle's worst-case accel. */
+    double rss_brake_min_mps2;   /* m/s^2, default 4 (ad-rss-lib): b_min, rear vehicle's guaranteed braking. */
+    double rss_brake_max_mps2;   /* m/s^2, default 8 (ad-rss-lib): b_max, front vehicle's hardest braking. */
+    double safe_lat_m;           /* m, default 1.0: mu_lat = clamp(lateral clearance / safe_lat_m); safety
+                                    at a sample is max(mu_lon = gap / d_RSS, mu_lat). */
+    double time_gap_s;           /* s, default 1.5: desired gap to a lead d_des = time_gap_s v + standstill_gap_m
+                                    in the lead-following law of every keep-lane profile (the usual ACC gap). */
+    double standstill_gap_m;     /* m, default 4: gap kept at standstill behind a stopped lead or obstacle
+                                    (STOP's stop point is its rear minus this). */
 
-    /* comfort resource */
-    double comfort_lon_full_mps2;  /* mu = 1 at or below, default 1.0 */
-    double comfort_lon_zero_mps2;  /* mu = 0 at or above, default 3.5 */
-    double comfort_lat_full_mps2;  /* default 0.5 */
-    double comfort_lat_zero_mps2;  /* default 2.0 */
+    /* ---- comfort resource: mu_lin(x) = 1 at x <= full, 0 at x >= zero, linear between;
+     *      mu = min(mu_lin(peak |a_lon|), mu_lin(peak |a_lat|)), a_lat = v^2 |y''| on the path.
+     *      Sources: Bae et al. occupant preference (paper ref.), Autoware lane change limits. ---- */
+    double comfort_lon_full_mps2;  /* m/s^2, default 1.0 */
+    double comfort_lon_zero_mps2;  /* m/s^2, default 3.5 */
+    double comfort_lat_full_mps2;  /* m/s^2, default 0.5 */
+    double comfort_lat_zero_mps2;  /* m/s^2, default 2.0 */
 
-    /* maneuver dynamics */
-    double accel_mps2;           /* KLA acceleration, default 1.0 */
-    double decel_mps2;           /* KLD deceleration, default 1.5 (positive number) */
-    double stop_decel_mps2;      /* comfortable stop deceleration, default 2.0 */
-    double a_min_mps2;           /* hard bound, default -6 */
-    double a_max_mps2;           /* hard bound, default +4 */
-    double jerk_min_mps3;        /* default -4 */
-    double jerk_max_mps3;        /* default +2 */
-    double lc_duration_s;        /* lane change duration, [3, 6], default 4 */
-    double lc_dwell_s;           /* min time between lateral decisions, default 2 */
-    double amber_decel_mps2;     /* on amber, stop if it needs at most this, default 3.0 */
-    double speed_tol_mps;        /* allowed overshoot of the speed limit, default 0 */
+    /* ---- maneuver dynamics (identification.c) ---- */
+    double accel_mps2;           /* m/s^2, default 1.0: KLA target a = min(accel_mps2, 1/s (v_lim - v)); also a
+                                    lane change into a free lane. Must be <= a_max_mps2. */
+    double decel_mps2;           /* m/s^2 (positive), default 1.5: KLD without a slower lead; the weakest KLD
+                                    braking when matching a slower lead. */
+    double stop_decel_mps2;      /* m/s^2 (positive), default 2.0: STOP's braking when there is no stop point
+                                    (with one: v^2 / 2d, ramp-corrected, at most |a_min|). */
+    double a_min_mps2;           /* m/s^2, default -6 (Apollo planning flags): hard bound, rule DYNAMICS; also
+                                    the fallback's braking command. */
+    double a_max_mps2;           /* m/s^2, default +4 (Apollo): hard bound, rule DYNAMICS. */
+    double jerk_min_mps3;        /* m/s^3, default -4 (Apollo): every profile ramps its acceleration by at
+                                    most jerk * dt per sample, so the jerk bounds hold by construction. */
+    double jerk_max_mps3;        /* m/s^3, default +2 (Apollo) */
+    double lc_duration_s;        /* s, [3, 6], default 6: duration of the lateral transition; the path's
+                                    D is the distance covered in it, peak a_lat ~ 6 dy / T^2 = 0.58 m/s^2 for a
+                                    3.5 m lane at 6 s. DESIGN proposed 4 s (3-6 s): at 4 s the peak is 1.3 m/s^2,
+                                    a Threatened comfort with the anchors above, and then no lane change ever
+                                    beats keeping the lane in the Regular profile (not even returning right
+                                    after passing). 6 s is within Autoware's lateral-acceleration-limited
+                                    changes (0.3-0.5 m/s^2) and the upper range of human changes (3.5-6.5 s). */
+    double lc_dwell_s;           /* s, default 2 (highway-env 1 s decision delay; Apollo 3 s freeze): no other
+                                    lateral decision within this time after a change completes or aborts
+                                    (rule DWELL). */
+    double amber_decel_mps2;     /* m/s^2, default 3.0: on amber, crossing the line is rejected (AMBER_LIGHT)
+                                    when stopping before it needs at most this (v^2 / 2d). */
+    double speed_tol_mps;        /* m/s, default 0: allowed overshoot of the speed limit (rule SPEED_LIMIT). */
 
-    /* energy resource */
-    double mass_kg;              /* default 1800 */
+    /* ---- energy resource: dE = m (v_b^2 - v_a^2) / 2 when v_b > v_a, else 0;
+     *      mu = 1 - dE / (m v_lim^2 / 2). (The paper prints m (v_b - v_a)^2 / 2, not a kinetic
+     *      energy change.) m cancels in mu; it is kept so that dE has its unit. ---- */
+    double mass_kg;              /* kg, default 1800 (a mid-size car, DESIGN) */
 
-    /* a-priori lane resource */
-    uint8_t ap_policy;           /* cormp_ap_policy_t, default keep-right */
-    double ap_lanes_zero;        /* mu = 0 at this many lane widths off, default 2 */
-    double ap_urgent_m;          /* route distance under which the a-priori pull doubles, default 300 */
+    /* ---- a-priori lane resource: mu = 1 - |y(L_ap) - y(reached lane)| / (ap_lanes_zero lane widths) ---- */
+    uint8_t ap_policy;           /* cormp_ap_policy_t, default keep-right: without a route, L_ap is the
+                                    rightmost unrestricted driving lane that is not blocked by a stopped object
+                                    ahead (this is what brings the ego back right after passing, the paper's
+                                    "altruistic" CLR); CURRENT: the ego's lane. */
+    double ap_lanes_zero;        /* lane widths, default 2: mu = 0 this many widths away from L_ap. */
+    double ap_urgent_m;          /* m, default 300: when a valid route needs L_ap within this distance
+                                    (route.dist_to_required_m), the pull doubles (denominator halved). */
 
-    /* crowdedness resource */
-    double crowd_ahead_m;        /* window ahead of the ego's predicted path, default 60 */
-    double crowd_behind_m;       /* window behind, default 30 */
-    double crowd_ref;            /* weighted count at which mu = 0, default 6 */
+    /* ---- crowdedness resource: mu = 1 - min(1, weighted count / crowd_ref), counting objects
+     *      predicted in the reached lane within [-crowd_behind_m, +crowd_ahead_m] of the ego's end
+     *      position; weight = class weight (truck 2, car 1, two-wheeler/pedestrian 0.5) * exist_prob.
+     *      The two windows are also the recognition margins behind and ahead. ---- */
+    double crowd_ahead_m;        /* m, default 60 */
+    double crowd_behind_m;       /* m, default 30 */
+    double crowd_ref;            /* objects, default 6: weighted count at which mu = 0 */
 
-    /* resource states */
-    double state_acquired;       /* mu >= this: acquired, default 0.75 */
-    double state_desired;        /* mu >= this: desired, default 0.5 */
-    double state_threatened;     /* mu >= this: threatened, else loss, default 0.25 */
+    /* ---- resource states: mu >= acquired ACQUIRED, >= desired DESIRED, >= threatened
+     *      THREATENED, else LOSS (DESIGN; paper: high mu acquired, low threatened or lost) ---- */
+    double state_acquired;       /* default 0.75 */
+    double state_desired;        /* default 0.5 */
+    double state_threatened;     /* default 0.25 */
 
-    /* decision */
-    uint8_t profile;             /* cormp_profile_t */
-    uint8_t rank[6];             /* custom ranking: rank[resource] in 1..6, a permutation */
-    double tie_eps;              /* profits within tie_eps are ties, default 1e-9 */
-    double hysteresis;           /* a new lateral decision must beat the current one by this, default 0.02 */
+    /* ---- decision (decision.c) ---- */
+    uint8_t profile;             /* cormp_profile_t, default REGULAR; the built-in ranks replace rank[] */
+    uint8_t rank[6];             /* rank[resource] in 1..6, a permutation; used as given for CUSTOM.
+                                    Weights: Rank Order Centroid w = (1/6) sum_{j=rank..6} 1/j (paper). */
+    double tie_eps;              /* -, default 1e-9: profits within this are ties, broken by the order
+                                    KLS, KLA, KLD, CLR, CLL, STOP. */
+    double hysteresis;           /* -, default 0.02: a lane change must beat the best non-lateral maneuver's
+                                    V by this to start. */
 } cormp_params_t;
 
 /* Fill p with the documented defaults (Regular profile). */

@@ -93,7 +93,9 @@ typedef struct {
     int32_t target_lane_id;       /* its perception id (-1 if unknown) */
     double target_speed_mps;
     double accel_cmd_mps2;        /* longitudinal acceleration of the decision */
-    double margin;                /* V(best) - V(runner-up); 1 if only one feasible, 0 on fallback */
+    double margin;                /* V(decision) - V(runner-up); 1 if only one feasible, 0 on fallback;
+                                     negative when a held lane change or the hysteresis keeps a
+                                     decision that is not the argmax */
     int8_t runner_up;             /* maneuver with the second highest V, -1 if none */
     int8_t ap_lane_rel;           /* the a-priori lane used this cycle */
     uint8_t profile;              /* cormp_profile_t */
