@@ -21,3 +21,4 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cormpd.service DESTINATION lib/systemd
 add_executable(cormpd-bench bench.c)
 target_link_libraries(cormpd-bench PRIVATE cormp_lcm cormp_core ${LCM_LIBRARY} cormp_warnings)
 add_dependencies(cormpd-bench cormpd)
+install(TARGETS cormpd-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

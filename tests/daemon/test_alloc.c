@@ -39,12 +39,19 @@ static pthread_t g_main;
 static volatile int g_counting;
 static volatile int g_in_lcm;
 static volatile int g_in_test_pub;
+static volatile int g_in_init;
+static volatile long g_n_init, g_bytes_init;
 static volatile int g_steady; /* after the warm-up, whether counting the tick or not */
 static volatile long g_n_project, g_n_lcm_main, g_n_other_thread, g_n_test_pub;
 static volatile long g_bytes_lcm_main, g_bytes_other_thread;
 
 static void count(size_t n)
 {
+    if (g_in_init) {
+        __sync_fetch_and_add(&g_n_init, 1);
+        __sync_fetch_and_add(&g_bytes_init, (long)n);
+        return;
+    }
     if (!pthread_equal(pthread_self(), g_main)) {
         if (g_steady) {
             __sync_fetch_and_add(&g_n_other_thread, 1);
@@ -144,7 +151,9 @@ static void test_cycles_do_not_allocate(void **state)
     g_main = pthread_self();
     cormpd_config_default(&cfg);
     snprintf(cfg.url, sizeof cfg.url, "%s", g_url);
+    g_in_init = 1;
     assert_int_equal(cormpd_open(&d, &cfg, err, sizeof err), CORMP_OK);
+    g_in_init = 0;
 
     for (i = 0; i < warmup + cycles; i++, t += 100000) {
         /* count only the daemon's tick, not this test's publishing */
@@ -170,6 +179,7 @@ static void test_cycles_do_not_allocate(void **state)
     }
     g_counting = 0;
     g_steady = 0;
+    printf("# cormpd_open (lcm_create, 6 subscriptions): %ld allocations, %ld bytes\n", g_n_init, g_bytes_init);
     printf("# liblcm (%s) over %d cycles each: 3-4 messages drained, 1 MANEUVER (+ STATUS at 1 Hz) published:\n"
            "#   in lcm_handle/lcm_publish on the daemon's thread: %ld allocations (%.1f per cycle, %ld bytes)\n"
            "#   in liblcm's own threads: %ld allocations (%ld bytes)\n"
