@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,14 @@
 #endif
 
 static cormp_replay_t g_replay; /* the one instance: several MB, static */
+static volatile sig_atomic_t g_stop;
+
+/* SIGINT/SIGTERM end the replay after the current cycle, outputs written. */
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
 
 static void usage(FILE *f)
 {
@@ -39,7 +48,9 @@ static void usage(FILE *f)
           "  -q, --quiet          do not print the summary\n"
           "  -h, --help           this help;  -V, --version  the version\n"
           "\n"
-          "Exit status: 0 ok, 1 the log or the outputs could not be read or written, 2 bad options.\n",
+          "SIGINT/SIGTERM end the replay after the current cycle; the outputs and summary are written.\n"
+          "Exit status: 0 ok, 1 the log or the outputs could not be read or written, 2 bad options,\n"
+          "3 interrupted.\n",
           f);
 }
 
@@ -153,6 +164,14 @@ int main(int argc, char **argv)
         o.max_gap_s = gap;
     }
 
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    (void)sigaction(SIGINT, &sa, NULL);
+    (void)sigaction(SIGTERM, &sa, NULL);
+    o.stop = &g_stop;
+
     const char *err = NULL;
     cormp_status_t st = cormp_replay_run(&g_replay, &o, &err);
     if (st == CORMP_ERR_CONFIG || st == CORMP_ERR_NULL) {
@@ -165,6 +184,10 @@ int main(int argc, char **argv)
     if (st != CORMP_OK) {
         fprintf(stderr, "cormp-replay: %s: %s\n", o.log_path, err != NULL ? err : cormp_status_str(st));
         return 1;
+    }
+    if (g_replay.res.interrupted) {
+        fprintf(stderr, "cormp-replay: interrupted; the outputs cover the cycles replayed so far\n");
+        return 3;
     }
     return 0;
 }

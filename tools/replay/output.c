@@ -350,10 +350,11 @@ void cormp_out_summary_json(FILE *f, const cormp_replay_t *r)
     double dur = res->cycles > 0 ? (double)(res->last_us - res->first_us) * 1e-6 : 0.0;
     fprintf(f,
             "  \"cycles\": %llu,\n  \"duration_s\": %.4f,\n  \"rate_hz\": %.6g,\n  \"window_s\": %.6g,\n"
-            "  \"fallback_cycles\": %llu,\n  \"valid_cycles\": %llu,\n  \"skipped_cycles\": %llu,\n",
+            "  \"fallback_cycles\": %llu,\n  \"valid_cycles\": %llu,\n  \"skipped_cycles\": %llu,\n"
+            "  \"interrupted\": %s,\n",
             (unsigned long long)res->cycles, dur, r->o.rate_hz, r->o.window_s,
             (unsigned long long)res->fallback_cycles, (unsigned long long)res->valid_cycles,
-            (unsigned long long)res->skipped_cycles);
+            (unsigned long long)res->skipped_cycles, res->interrupted ? "true" : "false");
     fprintf(f, "  \"driver\": {\"lane_changes_left\": %llu, \"lane_changes_right\": %llu, \"lane_id_jumps\": %llu},\n",
             (unsigned long long)res->driver_changes[0], (unsigned long long)res->driver_changes[1],
             (unsigned long long)res->lane_id_jumps);
@@ -399,9 +400,9 @@ void cormp_out_summary_txt(FILE *f, const cormp_replay_t *r)
             (unsigned long long)ev->log.truncated, (unsigned long long)ev->log.garbage_bytes,
             (unsigned long long)ev->log.resyncs, (unsigned long long)ev->log.oversize,
             (unsigned long long)ev->log.backwards_utime);
-    fprintf(f, "\nCycles: %llu at %.6g Hz over %.1f s (%llu fallback, %llu skipped in gaps)\n",
+    fprintf(f, "\nCycles: %llu at %.6g Hz over %.1f s (%llu fallback, %llu skipped in gaps)%s\n",
             (unsigned long long)res->cycles, r->o.rate_hz, dur, (unsigned long long)res->fallback_cycles,
-            (unsigned long long)res->skipped_cycles);
+            (unsigned long long)res->skipped_cycles, res->interrupted ? ", interrupted" : "");
     fprintf(f, "\nDriver lane changes: %llu left, %llu right\n", (unsigned long long)res->driver_changes[0],
             (unsigned long long)res->driver_changes[1]);
     fprintf(f, "\nAgreement (proposed within %.6g s before to %.6g s after the driver's change)\n", r->o.window_s,

@@ -476,6 +476,10 @@ cormp_status_t cormp_replay_run(cormp_replay_t *r, const cormp_replay_opts_t *o,
             if (have == 0) {
                 break;
             }
+            if (o->stop != NULL && *o->stop) {
+                r->res.interrupted = 1;
+                break;
+            }
             k++;
             if (ev.utime - (t0 + k * period) > max_gap) {
                 int64_t k2 = (ev.utime - t0) / period;

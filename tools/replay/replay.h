@@ -12,6 +12,7 @@
 #ifndef CORMP_REPLAY_REPLAY_H
 #define CORMP_REPLAY_REPLAY_H
 
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -37,6 +38,9 @@ typedef struct {
     cormp_adapter_config_t adcfg;
     cormp_driver_params_t dp;
     cormp_baseline_params_t bp;
+    /* Optional: set to non-zero (e.g. by a SIGINT handler) to end the replay
+     * after the current cycle; the outputs and summary are still written. */
+    volatile sig_atomic_t *stop;
 } cormp_replay_opts_t;
 
 /* One cycle as written to cycles.jsonl / cycles.csv. */
@@ -78,6 +82,7 @@ typedef struct {
     uint64_t driver_changes[2];   /* left, right */
     uint64_t lane_id_jumps;
     uint64_t commands_refused;    /* profile commands the core refused (invalid ranking) */
+    uint8_t interrupted;          /* ended early through opts.stop */
 } cormp_replay_result_t;
 
 /* All replay state; large (a few MB), allocate it statically. */
