@@ -136,8 +136,7 @@ class HighwayScene:
             for k in range(n, len(nl)):
                 cand.append((b, c, k, lane_ego.length - s_ego))
         for (ea, eb, k, x0) in cand:
-            chain, total = self._chain(ea, eb, k, 0.0)
-            lane0 = chain[0][0]
+            lane0 = self.env.road.network.get_lane((ea, eb, k))
             if x0 > 0.0:
                 if x0 >= VIEW_AHEAD_M:
                     continue
@@ -145,6 +144,7 @@ class HighwayScene:
             else:
                 s_here, _ = lane0.local_coordinates(ego.position)
                 s_start = max(0.0, s_here - VIEW_BEHIND_M)
+            chain, total = self._chain(ea, eb, k, s_here)
             s_end = min(total, s_here + VIEW_AHEAD_M)
             if s_end - max(s_start, s_here) < 1.0 and x0 <= 0.0 and s_end < total:
                 continue
