@@ -12,6 +12,22 @@
 
 #define CORMP_PI 3.14159265358979323846
 
+/* Plausibility bounds, the same as the core's world validation (a message
+ * the adapter accepts must give a world the core accepts; the adapter
+ * tests check that with mutated messages). */
+#define MAX_SPEED_MPS 100.0
+#define MAX_EGO_LENGTH_M 30.0
+#define MAX_EGO_WIDTH_M 5.0
+#define MAX_EGO_ACCEL_MPS2 50.0
+#define MAX_LAT_OFFSET_M 20.0
+#define MAX_OBJ_LENGTH_M 50.0
+#define MAX_OBJ_WIDTH_M 10.0
+#define MAX_POS_STD_M 50.0
+#define MAX_COORD_M 1e4
+#define MAX_OBJ_SPEED_MPS 150.0
+#define MAX_LANE_WIDTH_M 10.0
+#define MAX_LANE_OFFSET_M 1e3
+
 static const char *const k_default_names[CORMP_N_CHANNELS] = {
     "CORMP_EGO", "CORMP_OBJECTS", "CORMP_ROAD", "CORMP_SIGNALS", "CORMP_ROUTE", "CORMP_COMMAND",
 };
@@ -205,8 +221,9 @@ static int check_ego(const cormp_ego_msg_t *m)
     if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) {
         return CORMP_RX_NOT_FINITE;
     }
-    if (m->speed_mps < 0.0 || m->length_m <= 0.0 || m->width_m <= 0.0 || m->heading_rad < -CORMP_PI ||
-        m->heading_rad > CORMP_PI) {
+    if (m->speed_mps < 0.0 || m->speed_mps > MAX_SPEED_MPS || m->length_m <= 0.0 || m->length_m > MAX_EGO_LENGTH_M ||
+        m->width_m <= 0.0 || m->width_m > MAX_EGO_WIDTH_M || m->heading_rad < -CORMP_PI || m->heading_rad > CORMP_PI ||
+        fabs(m->accel_mps2) > MAX_EGO_ACCEL_MPS2 || fabs(m->lat_offset_m) > MAX_LAT_OFFSET_M) {
         return CORMP_RX_RANGE;
     }
     return RX_OK;
@@ -222,8 +239,10 @@ static int check_object(const cormp_object_msg_t *o)
     if (o->cls < 0 || o->cls >= CORMP_CLASS_COUNT) {
         return CORMP_RX_ENUM;
     }
-    if (o->id < 0 || o->length_m <= 0.0 || o->width_m <= 0.0 || o->exist_prob < 0.0 || o->exist_prob > 1.0 ||
-        o->pos_std_m < 0.0) {
+    if (o->id < 0 || o->length_m <= 0.0 || o->length_m > MAX_OBJ_LENGTH_M || o->width_m <= 0.0 ||
+        o->width_m > MAX_OBJ_WIDTH_M || o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 ||
+        o->pos_std_m > MAX_POS_STD_M || fabs(o->x_m) > MAX_COORD_M || fabs(o->y_m) > MAX_COORD_M ||
+        fabs(o->vx_mps) > MAX_OBJ_SPEED_MPS || fabs(o->vy_mps) > MAX_OBJ_SPEED_MPS) {
         return CORMP_RX_RANGE;
     }
     return RX_OK;
@@ -260,8 +279,10 @@ static int check_lane(const cormp_lane_msg_t *l)
         l->restricted < 0 || l->restricted > 1) {
         return CORMP_RX_ENUM;
     }
-    if (l->width_m <= 0.0 || l->speed_limit_mps <= 0.0 || !(l->x_start_m < l->x_end_m) ||
-        l->rel_index < -CORMP_MAX_LANES || l->rel_index > CORMP_MAX_LANES) {
+    if (l->width_m <= 0.0 || l->width_m > MAX_LANE_WIDTH_M || l->speed_limit_mps <= 0.0 ||
+        l->speed_limit_mps > MAX_SPEED_MPS || !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > MAX_COORD_M ||
+        fabs(l->x_end_m) > MAX_COORD_M || fabs(l->c[0]) > MAX_LANE_OFFSET_M || l->rel_index < -CORMP_MAX_LANES ||
+        l->rel_index > CORMP_MAX_LANES) {
         return CORMP_RX_RANGE;
     }
     return RX_OK;
@@ -299,6 +320,9 @@ static int check_signals(const cormp_signals_msg_t *m)
         if (m->light[i].state < 0 || m->light[i].state >= CORMP_LIGHT_COUNT) {
             return CORMP_RX_ENUM;
         }
+        if (fabs(m->light[i].stop_line_x_m) > MAX_COORD_M) {
+            return CORMP_RX_RANGE;
+        }
     }
     for (i = 0; i < m->n_crosswalk; i++) {
         const cormp_crosswalk_msg_t *c = &m->crosswalk[i];
@@ -306,7 +330,8 @@ static int check_signals(const cormp_signals_msg_t *m)
         if (!finite_all(v, 4)) {
             return CORMP_RX_NOT_FINITE;
         }
-        if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m)) {
+        if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m) || fabs(c->x_near_m) > MAX_COORD_M ||
+            fabs(c->x_far_m) > MAX_COORD_M || fabs(c->y_right_m) > MAX_COORD_M || fabs(c->y_left_m) > MAX_COORD_M) {
             return CORMP_RX_RANGE;
         }
     }

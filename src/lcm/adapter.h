@@ -200,7 +200,8 @@ int cormp_adapter_channel_of(const cormp_adapter_t *ad, const char *channel_name
  * max_future_us) and strictly after the last accepted one, sequence number
  * strictly increasing (restarts are accepted once the channel has gone
  * stale, i.e. after a publisher restart), then per field: finite numbers,
- * enums in range, documented ranges, unique ids, an ego lane.
+ * enums in range, documented ranges and the core's plausibility bounds
+ * (speed <= 100 m/s, |coordinates| <= 1e4 m, ...), unique ids, an ego lane.
  */
 CORMP_CHECK cormp_status_t cormp_adapter_handle(cormp_adapter_t *ad, int ch, const void *data, int len,
                                                 int64_t now_us);

@@ -4,7 +4,7 @@ target_include_directories(cormp_testmsg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cormp_testmsg PUBLIC cormp_lcmtypes PRIVATE cormp_warnings)
 
 add_executable(test_lcm_adapter test_adapter.c)
-target_link_libraries(test_lcm_adapter PRIVATE cormp_lcm cormp_testmsg PkgConfig::CMOCKA cormp_warnings m)
+target_link_libraries(test_lcm_adapter PRIVATE cormp_lcm cormp_core cormp_testmsg PkgConfig::CMOCKA cormp_warnings m)
 add_test(NAME lcm_adapter COMMAND test_lcm_adapter)
 
 find_library(LCM_LIBRARY lcm REQUIRED)

@@ -334,7 +334,10 @@ static void test_values_out_of_range(void **state)
     testmsg_ego(&ego, T0, 1);
     ego.heading_rad = 3.5;
     assert_int_equal(send_ego(T0), CORMP_ERR_RANGE);
-    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_RANGE), 3);
+    testmsg_ego(&ego, T0, 1);
+    ego.speed_mps = 150.0; /* beyond the plausibility bound the core also applies */
+    assert_int_equal(send_ego(T0), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_RANGE), 4);
 
     testmsg_objects(&objs, T0, 1, 2);
     objs.obj[1].exist_prob = 1.5;
@@ -345,7 +348,10 @@ static void test_values_out_of_range(void **state)
     testmsg_objects(&objs, T0, 1, 2);
     objs.obj[0].pos_std_m = -1.0;
     assert_int_equal(send_objs(T0), CORMP_ERR_RANGE);
-    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_RANGE), 3);
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[1].vx_mps = 1e6;
+    assert_int_equal(send_objs(T0), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_RANGE), 4);
 
     testmsg_road(&road, T0, 1);
     road.lane[0].x_end_m = road.lane[0].x_start_m;
@@ -626,6 +632,89 @@ static void test_encode_status_counters(void **state)
     assert_int_equal(m.cycle_us_max, 50);
 }
 
+/* Deterministic xorshift: same mutations on every run. */
+static uint64_t g_rng = 0x9e3779b97f4a7c15ull;
+static uint32_t rnd(void)
+{
+    g_rng ^= g_rng << 13;
+    g_rng ^= g_rng >> 7;
+    g_rng ^= g_rng << 17;
+    return (uint32_t)(g_rng >> 32);
+}
+
+/* Hostile bytes: valid messages of every channel with random bit flips,
+ * byte overwrites and truncations, on random channels. Nothing crashes,
+ * every message is counted once, and whatever the adapter accepts the
+ * core's own validation accepts too. */
+static void test_mutated_messages_are_counted_and_safe(void **state)
+{
+    static uint8_t orig[TESTMSG_MAX_BYTES];
+    uint64_t handed[CORMP_N_CHANNELS] = {0};
+    int64_t t = T0;
+    int i, ch, k, accepted = 0;
+    (void)state;
+    send_valid_scene(t, 1);
+    for (i = 0; i < 20000; i++) {
+        int len, kind = (int)(rnd() % 6), flips;
+        t += 1000;
+        switch (kind) {
+        case 0:
+            testmsg_ego(&ego, t, i + 2);
+            len = testmsg_encode_ego(&ego, orig);
+            break;
+        case 1:
+            testmsg_objects(&objs, t, i + 2, (int)(rnd() % 65));
+            len = testmsg_encode_objects(&objs, orig);
+            break;
+        case 2:
+            testmsg_road(&road, t, i + 2);
+            len = testmsg_encode_road(&road, orig);
+            break;
+        case 3:
+            testmsg_signals(&sig, t, i + 2);
+            len = testmsg_encode_signals(&sig, orig);
+            break;
+        case 4:
+            testmsg_route(&route, t, i + 2);
+            len = testmsg_encode_route(&route, orig);
+            break;
+        default:
+            testmsg_command(&cmd, t, i + 2, 1, (int)(rnd() % 4));
+            len = testmsg_encode_command(&cmd, orig);
+            break;
+        }
+        memcpy(buf, orig, (size_t)len);
+        /* mostly mutate the payload, sometimes the fingerprint too */
+        flips = (int)(rnd() % 4);
+        for (k = 0; k < flips; k++) {
+            int at = (int)(rnd() % (uint32_t)len);
+            if (rnd() % 2) {
+                buf[at] ^= (uint8_t)(1u << (rnd() % 8));
+            } else {
+                buf[at] = (uint8_t)rnd();
+            }
+        }
+        if (rnd() % 8 == 0) {
+            len = (int)(rnd() % (uint32_t)(len + 1));
+        }
+        ch = (rnd() % 10 == 0) ? (int)(rnd() % CORMP_N_CHANNELS) : kind;
+        handed[ch]++;
+        if (cormp_adapter_handle(&ad, ch, buf, len, t) == CORMP_OK) {
+            accepted++;
+            if (ch <= CORMP_CH_ROAD && cormp_adapter_build_world(&ad, t, &world, NULL, NULL) == CORMP_OK) {
+                assert_int_equal(cormp_world_validate(&world), CORMP_OK);
+            }
+        }
+    }
+    for (ch = 0; ch < CORMP_N_CHANNELS; ch++) {
+        assert_int_equal(cormp_adapter_received(&ad, ch), handed[ch] + (ch <= CORMP_CH_ROAD ? 1 : 0));
+        assert_int_equal(ad.ch[ch].accepted + cormp_adapter_rejected(&ad, ch, -1), cormp_adapter_received(&ad, ch));
+    }
+    /* the mutations were not all harmless, nor all fatal */
+    assert_true(accepted > 1000);
+    assert_true(accepted < 19000);
+}
+
 #define T(f) cmocka_unit_test_setup(f, setup)
 
 int main(void)
@@ -654,6 +743,7 @@ int main(void)
         T(test_encode_maneuver_round_trip),
         T(test_encode_status_counters),
         T(test_decode_outputs_for_tools),
+        T(test_mutated_messages_are_counted_and_safe),
     };
     return cmocka_run_group_tests_name("lcm_adapter", tests, NULL, NULL);
 }
