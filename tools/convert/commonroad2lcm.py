@@ -292,7 +292,8 @@ class Road:
         best, best_d = None, math.inf
         for x in sorted(self.succ[i] + self.pred[i]):
             n = adj[x]
-            if n is None or self.lane[n] == self.lane[i]:
+            # not a lanelet that i itself splits into or merges from (a turn pocket is a successor)
+            if n is None or self.lane[n] == self.lane[i] or n in self.succ[i] or n in self.pred[i]:
                 continue
             line, _, _ = self.polyline(n, 30.0, 30.0)
             off, _, s = project(line, p)
@@ -578,6 +579,10 @@ class Converter:
         yaw_u = np.unwrap(ego.yaw)
         yaw_rate = np.gradient(yaw_u, self.dt) if n > 1 else np.zeros(n)
         visited = set(x for x in lanelets if x is not None)
+        # A lane change at step k shows as the rel-0 id becoming the id of the +1/-1 lane of step
+        # k-1: at k-1 that lane is the one the ego moves into (maps split lanes at their lanelet
+        # boundaries, so the neighbour found by adjacency can be another lanelet of that side).
+        into = {c["step"] - 1: (c["dir"], lanelets[c["step"]]) for c in changes if c["step"] >= 1}
         others = [tr for tr in self.tracks.values() if tr.oid != ego_id]
         lane_ids_seen = []
         with cl.LogWriter(out_path) as log:
@@ -593,20 +598,19 @@ class Converter:
                 lanes = []
                 if cur is not None:
                     chain = [(0, cur)]
-                    j, r = cur, 0
-                    while len(chain) < cl.MAX_LANES and r < 4:
-                        j = road.neighbour(j, "left", ego.pos[i])
-                        if j is None:
-                            break
-                        r += 1
-                        chain.append((r, j))
-                    j, r = cur, 0
-                    while len(chain) < cl.MAX_LANES and r > -4:
-                        j = road.neighbour(j, "right", ego.pos[i])
-                        if j is None:
-                            break
-                        r -= 1
-                        chain.append((r, j))
+                    used = {road.lane[cur]}
+                    for side, step in (("left", 1), ("right", -1)):
+                        j, r = cur, 0
+                        while len(chain) < cl.MAX_LANES and abs(r) < 4:
+                            if r == 0 and into.get(i, (None,))[0] == side:
+                                j = into[i][1]   # the lanelet the ego moves into at the next step
+                            else:
+                                j = road.neighbour(j, side, ego.pos[i])
+                            if j is None or road.lane[j] in used:
+                                break
+                            used.add(road.lane[j])
+                            r += step
+                            chain.append((r, j))
                     for rel, lid in chain:
                         line, rs, re_ = road.polyline(lid, opt.ahead + 20, opt.behind + 20,
                                                       visited if rel == 0 else frozenset())

@@ -115,3 +115,21 @@ def test_bad_arguments_give_a_clear_error(us101_dir, tmp_path, capsys):
     broken.write_text("<commonRoad><lanelet id='1'>")
     assert c2l.main([str(broken), "--all"]) == 2
     assert "cannot read" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["USA_Peach-2_1_T-1.xml", "USA_Peach-4_3_T-1.xml"])
+def test_urban_lane_changes_show_in_the_road_message(peach_dir, tmp_path, name):
+    """Peachtree splits lanes at every lanelet boundary and has turn pockets (successors, not lane
+    changes): for every vehicle the rel-0 id takes the previous +1/-1 id exactly at the converter's
+    lane changes, and no lane id repeats within a road message."""
+    conv = c2l.Converter(str(peach_dir / name))
+    total = 0
+    for vid in conv.vehicle_ids:
+        out = tmp_path / f"{vid}.lcmlog"
+        meta = conv.convert(vid, str(out))
+        assert lane_changes(out)[:2] == (meta["lane_changes_left"], meta["lane_changes_right"]), vid
+        total += len(meta["lane_changes"])
+        for _, road in events(out)[cl.CH_ROAD]:
+            ids = [l.id for l in road.lane[:road.n_lane]]
+            assert len(ids) == len(set(ids))
+    assert total >= 1
