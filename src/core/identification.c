@@ -96,6 +96,7 @@ typedef struct {
     double m0; /* slope of the ego's heading relative to its lane, tan(heading_rad) */
     double s_max, inv_ds;
     double tab[PATH_TAB + 1]; /* y at s = j * s_max / PATH_TAB */
+    int curved;               /* the tabulated y varies by more than 5 cm */
 } path_t;
 
 static double beta(double u)
@@ -133,9 +134,16 @@ static void path_table(path_t *pa, double s_max)
     int j;
     pa->s_max = cormp_max(s_max, 1.0);
     pa->inv_ds = (double)PATH_TAB / pa->s_max;
+    double lo, hi;
     for (j = 0; j <= PATH_TAB; j++) {
         pa->tab[j] = path_y(pa, (double)j * pa->s_max / (double)PATH_TAB);
     }
+    lo = hi = pa->tab[0];
+    for (j = 1; j <= PATH_TAB; j++) {
+        lo = cormp_min(lo, pa->tab[j]);
+        hi = cormp_max(hi, pa->tab[j]);
+    }
+    pa->curved = hi - lo > 0.05;
 }
 
 static double path_y_fast(const path_t *pa, double s)
@@ -207,7 +215,7 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         }
         g = dx - pr->hx - hx_e;
         if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
-            double y_meet = path_y_fast(path, s + cormp_max(g, 0.0));
+            double y_meet = path->curved ? path_y_fast(path, s + cormp_max(g, 0.0)) : path->tab[0];
             if (fabs(pr->y[k] - y_meet) >= pr->hy + hy_e) {
                 continue;
             }
@@ -367,8 +375,10 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
-    fill_path(&path, tr, n);
     path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
+    for (k = 0; k < n; k++) {
+        tr->y[k] = path_y_fast(&path, tr->s[k]); /* estimate: the table is close enough */
+    }
     nc = lead_candidates(p, w, sc, tr, n, idx);
 
     if (m == CORMP_M_KLD) {
@@ -444,17 +454,26 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         D = cormp_max(D, 1.0);
     }
     tr->lc_dist_m = D;
-    path.D = D;
-    fill_path(&path, tr, n);
-    tr->path_smax_m = cormp_max(D, tr->s[n - 1] + p->crowd_ahead_m + 60.0);
-    path_table(&path, tr->path_smax_m);
-    memcpy(tr->ytab, path.tab, sizeof tr->ytab);
+    {
+        double smax = cormp_max(D, tr->s[n - 1] + p->crowd_ahead_m + 60.0);
+        int same = fabs(D - path.D) < 1e-9 && fabs(smax - path.s_max) < 1e-9;
+        path.D = D;
+        fill_path(&path, tr, n);
+        tr->path_smax_m = smax;
+        if (!same) {
+            path_table(&path, smax); /* the estimate's table is exact when D did not change */
+        }
+        memcpy(tr->ytab, path.tab, sizeof tr->ytab);
+    }
     {
         double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
+        int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
         for (k = 0; k < n; k++) {
-            alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&path, tr->s[k])));
+            if (!flat) {
+                alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&path, tr->s[k])));
+            }
             if (target_lane == sc->ego_lane && tr->s[k] <= l0->x_end_m &&
                 fabs(tr->y[k] - cormp_lane_y(l0, tr->s[k])) <= 0.5 * l0->width_m) {
                 tr->lane[k] = (int8_t)target_lane; /* keep-lane: still in its lane */
@@ -654,6 +673,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             thi = cormp_max(thi, path.tab[k]);
         }
         curved = thi - tlo > 0.05;
+        path.curved = curved;
     }
     double v_hi = tr->v[0], v_lo = tr->v[0];
     for (k = 1; k < n; k++) {

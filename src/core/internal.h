@@ -29,9 +29,23 @@ static inline double cormp_max(double a, double b) { return a > b ? a : b; }
 static inline double cormp_abs(double a) { return a < 0.0 ? -a : a; }
 
 /* ---- lanes (recognition.c) ---- */
-double cormp_lane_y(const cormp_lane_t *l, double x);       /* centre line at x (clamped to its span) */
-double cormp_lane_dy(const cormp_lane_t *l, double x);      /* slope */
-double cormp_lane_ddy(const cormp_lane_t *l, double x);     /* second derivative */
+/* Centre line at x (the polynomial evaluated at x clamped to the lane's
+ * span), its slope and second derivative. Inline: called per sample. */
+static inline double cormp_lane_y(const cormp_lane_t *l, double x)
+{
+    double t = cormp_clamp(x, l->x_start_m, l->x_end_m);
+    return l->c[0] + t * (l->c[1] + t * (l->c[2] + t * l->c[3]));
+}
+static inline double cormp_lane_dy(const cormp_lane_t *l, double x)
+{
+    double t = cormp_clamp(x, l->x_start_m, l->x_end_m);
+    return l->c[1] + t * (2.0 * l->c[2] + 3.0 * t * l->c[3]);
+}
+static inline double cormp_lane_ddy(const cormp_lane_t *l, double x)
+{
+    double t = cormp_clamp(x, l->x_start_m, l->x_end_m);
+    return 2.0 * l->c[2] + 6.0 * t * l->c[3];
+}
 int cormp_lane_at(const cormp_world_t *w, double x, double y); /* lane index containing (x, y), -1 */
 int cormp_lane_of_rel(const cormp_scene_t *sc, int rel);    /* lane index, -1 if none */
 int cormp_lane_really_ends(const cormp_world_t *w, int lane);

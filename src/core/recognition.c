@@ -32,29 +32,6 @@
 
 #include "internal.h"
 
-static double lane_x(const cormp_lane_t *l, double x)
-{
-    return cormp_clamp(x, l->x_start_m, l->x_end_m);
-}
-
-double cormp_lane_y(const cormp_lane_t *l, double x)
-{
-    double t = lane_x(l, x);
-    return l->c[0] + t * (l->c[1] + t * (l->c[2] + t * l->c[3]));
-}
-
-double cormp_lane_dy(const cormp_lane_t *l, double x)
-{
-    double t = lane_x(l, x);
-    return l->c[1] + t * (2.0 * l->c[2] + 3.0 * t * l->c[3]);
-}
-
-double cormp_lane_ddy(const cormp_lane_t *l, double x)
-{
-    double t = lane_x(l, x);
-    return 2.0 * l->c[2] + 6.0 * t * l->c[3];
-}
-
 int cormp_lane_at(const cormp_world_t *w, double x, double y)
 {
     int i, best = -1;
