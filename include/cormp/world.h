@@ -136,6 +136,27 @@ typedef struct {
     cormp_route_t route;
 } cormp_world_t;
 
+/*
+ * What cormp_world_validate() (and cormp_step) accept; the first violation is
+ * returned, and cormp_step then plans nothing and returns the fallback:
+ *   CORMP_ERR_CAPACITY   a count over its CORMP_MAX_* capacity
+ *   CORMP_ERR_NOT_FINITE any NaN or Inf in a double that is read
+ *   CORMP_ERR_ENUM       cls, mark_left/right, lane type, light state out of their enums;
+ *                        restricted or route.valid not 0/1
+ *   CORMP_ERR_RANGE      ego: 0 <= speed <= 100 m/s, 0 < length <= 30 m, 0 < width <= 5 m,
+ *                        |heading| <= 3.2 rad, |accel| <= 50 m/s^2, |lat_offset| <= 20 m;
+ *                        object: 0 < length <= 50 m, 0 < width <= 10 m, exist_prob in [0, 1],
+ *                        0 <= pos_std <= 50 m, |x|, |y| <= 1e4 m, |vx|, |vy| <= 150 m/s;
+ *                        lane: 0 < width <= 10 m, 0 < speed_limit <= 100 m/s, x_start < x_end,
+ *                        |x_start|, |x_end| <= 1e4 m, |c[0]| <= 1e3 m, |rel_index| <= CORMP_MAX_LANES;
+ *                        light: |stop_line_x| <= 1e4 m; crosswalk: x_near < x_far, y_right < y_left,
+ *                        all within 1e4 m; route (when valid): dist_to_required >= 0,
+ *                        |ap_lane_rel| <= CORMP_MAX_LANES
+ *   CORMP_ERR_DUPLICATE  two objects with one id, two lanes with one id or one rel_index
+ *   CORMP_ERR_NO_EGO_LANE not exactly one lane with rel_index 0
+ * A light whose lane_id names no lane is accepted and ignored.
+ */
+
 /* Clear a snapshot to a valid empty state (no objects, no lanes). */
 void cormp_world_clear(cormp_world_t *w);
 

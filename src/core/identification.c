@@ -697,6 +697,10 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double far_behind = cormp_max(rss(p, vo, v_lo), p->ttc_min_s * (pr->vx - v_lo));
         far_ahead = cormp_max(far_ahead, p->inflate_lon_m) + unc_max;
         far_behind = cormp_max(far_behind, p->inflate_lon_m) + unc_max;
+        /* whole object out of reach along x over the horizon */
+        if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > far_ahead || 0.0 - pr->xmax - pr->hx - hx_e > far_behind) {
+            continue;
+        }
         for (k = 0; k < n; k++) {
             double unc = pr->unc0_m + p->growth_mps * (double)k * p->dt_s;
             double dx = pr->x[k] - tr->s[k];
