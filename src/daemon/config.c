@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include <ini.h>
 
@@ -469,12 +470,25 @@ static int on_ini(void *user, const char *section, const char *name, const char 
 cormp_status_t cormpd_config_load(cormpd_config_t *c, const char *path, char *err, size_t errlen)
 {
     static load_ctx_t lc;
-    int r;
+    struct stat sb;
+    FILE *f;
+    int r, read_error;
     memset(&lc, 0, sizeof lc);
     lc.c = c;
-    r = ini_parse(path, on_ini, &lc);
-    if (r == -1) {
+    f = fopen(path, "r");
+    if (f == NULL) {
         return fail(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+    }
+    /* fopen() opens a directory too; only a regular file (or a pipe) is a config */
+    if (fstat(fileno(f), &sb) != 0 || S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        return fail(err, errlen, "%s: is a directory, not a config file", path);
+    }
+    r = ini_parse_file(f, on_ini, &lc);
+    read_error = ferror(f);
+    fclose(f);
+    if (read_error) {
+        return fail(err, errlen, "%s: read error", path);
     }
     if (r == -2) {
         return fail(err, errlen, "%s: out of memory while parsing", path);

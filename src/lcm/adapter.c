@@ -27,6 +27,13 @@
 #define MAX_OBJ_SPEED_MPS 150.0
 #define MAX_LANE_WIDTH_M 10.0
 #define MAX_LANE_OFFSET_M 1e3
+/* Beyond the core's checks: a lane narrower than this, or a centre line
+ * bent beyond these coefficients, is no road (and overflows the planner's
+ * path geometry: found by fuzzing). */
+#define MIN_LANE_WIDTH_M 0.5
+#define MAX_LANE_C1 10.0  /* slope */
+#define MAX_LANE_C2 1.0   /* 1/m: curvature 2 c2 */
+#define MAX_LANE_C3 1.0   /* 1/m^2 */
 
 static const char *const k_default_names[CORMP_N_CHANNELS] = {
     "CORMP_EGO", "CORMP_OBJECTS", "CORMP_ROAD", "CORMP_SIGNALS", "CORMP_ROUTE", "CORMP_COMMAND",
@@ -279,7 +286,8 @@ static int check_lane(const cormp_lane_msg_t *l)
         l->restricted < 0 || l->restricted > 1) {
         return CORMP_RX_ENUM;
     }
-    if (l->width_m <= 0.0 || l->width_m > MAX_LANE_WIDTH_M || l->speed_limit_mps <= 0.0 ||
+    if (l->width_m < MIN_LANE_WIDTH_M || l->width_m > MAX_LANE_WIDTH_M || fabs(l->c[1]) > MAX_LANE_C1 ||
+        fabs(l->c[2]) > MAX_LANE_C2 || fabs(l->c[3]) > MAX_LANE_C3 || l->speed_limit_mps <= 0.0 ||
         l->speed_limit_mps > MAX_SPEED_MPS || !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > MAX_COORD_M ||
         fabs(l->x_end_m) > MAX_COORD_M || fabs(l->c[0]) > MAX_LANE_OFFSET_M || l->rel_index < -CORMP_MAX_LANES ||
         l->rel_index > CORMP_MAX_LANES) {

@@ -185,6 +185,8 @@ static void test_missing_file(void **state)
     (void)state;
     assert_int_equal(cormpd_config_load(&cfg, "/nonexistent/cormpd.ini", err, sizeof err), CORMP_ERR_CONFIG);
     assert_non_null(strstr(err, "cannot open"));
+    assert_int_equal(cormpd_config_load(&cfg, "/tmp", err, sizeof err), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "is a directory"));
 }
 
 static void test_every_key_has_a_flag_name_and_help(void **state)

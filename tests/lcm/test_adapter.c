@@ -359,6 +359,13 @@ static void test_values_out_of_range(void **state)
     testmsg_road(&road, T0, 1);
     road.lane[1].speed_limit_mps = 0.0;
     assert_int_equal(send_road(T0), CORMP_ERR_RANGE);
+    testmsg_road(&road, T0, 1);
+    road.lane[1].width_m = 1e-307; /* no lane is that narrow */
+    assert_int_equal(send_road(T0), CORMP_ERR_RANGE);
+    testmsg_road(&road, T0, 1);
+    road.lane[0].c[3] = 5e303; /* a centre line that leaves the number range */
+    assert_int_equal(send_road(T0), CORMP_ERR_RANGE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROAD, CORMP_RX_RANGE), 4);
 
     testmsg_signals(&sig, T0, 1);
     sig.crosswalk[0].y_left_m = sig.crosswalk[0].y_right_m;
