@@ -452,6 +452,12 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             D = tr->s[n - 1] + tr->v[n - 1] * (t_lat_s - T);
         }
         D = cormp_max(D, 1.0);
+        if (target_lane == sc->ego_lane && path.m0 * path.off0 < 0.0) {
+            /* Centring while still moving toward the centre line: a cubic from
+             * (0, off0, slope m0) to (D, 0, 0) does not overshoot when
+             * |m0| <= 3 |off0| / D, so shorten D to that (not below 40 %). */
+            D = cormp_max(cormp_min(D, 3.0 * fabs(path.off0) / fabs(path.m0)), 0.4 * D);
+        }
     }
     tr->lc_dist_m = D;
     {

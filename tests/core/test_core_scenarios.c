@@ -214,6 +214,42 @@ static void pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear(void
     assert_true(passed);
 }
 
+/* A lane change toward a static obstacle's free side becomes unsafe when a
+ * fast car comes up in the target lane: cormp aborts back to the origin lane,
+ * waits for it to pass, and changes lane afterwards. */
+static void lane_change_aborted_when_a_fast_car_comes_up_then_retried(void **state)
+{
+    int i, aborted = 0, changing_again = 0, injected = 0;
+    double min_clear = 1e9, max_Y_after_abort = -1.0;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 2, 20.0);
+    sim.v = 15.0;
+    add_obj(1, CORMP_CLASS_STATIC, 160.0, 0.0, 0.0, 0.0);
+    for (i = 0; i < 300; i++) {
+        (void)cycle();
+        if (!injected && out.lat_mode == CORMP_LAT_CHANGING && sim.Y > 0.3) {
+            add_obj(2, CORMP_CLASS_CAR, sim.X - 35.0, SIM_LANE_W, 30.0, 0.0);
+            injected = 1;
+        }
+        if (injected && out.lat_mode == CORMP_LAT_ABORTING) {
+            aborted = 1;
+        }
+        if (aborted && sim.obj[1].X < sim.X) {
+            max_Y_after_abort = fmax(max_Y_after_abort, sim.Y); /* until the fast car is past */
+        }
+        if (aborted && sim.obj[1].X > sim.X + 10.0 && out.maneuver == CORMP_M_CLL) {
+            changing_again = 1;
+        }
+        min_clear = fmin(min_clear, sim_min_clearance(&sim));
+    }
+    assert_true(injected);
+    assert_true(aborted);
+    assert_true(max_Y_after_abort < 0.5 * SIM_LANE_W); /* never crossed into the fast car's lane */
+    assert_true(changing_again);
+    assert_true(min_clear > 0.5);
+}
+
 /* A solid line blocks the lane change that a dashed line allows. */
 static void solid_line_blocks_the_lane_change_a_dashed_line_allows(void **state)
 {
@@ -341,6 +377,7 @@ int main(void)
         cmocka_unit_test(red_light_ego_stops_before_the_line_and_starts_on_green),
         cmocka_unit_test(slower_lead_ego_matches_its_speed_and_keeps_the_time_gap),
         cmocka_unit_test(pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear),
+        cmocka_unit_test(lane_change_aborted_when_a_fast_car_comes_up_then_retried),
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
         cmocka_unit_test(slower_lead_aggressive_overtakes_where_regular_follows),
