@@ -97,6 +97,7 @@ typedef struct {
     double s_max, inv_ds;
     double tab[PATH_TAB + 1]; /* y at s = j * s_max / PATH_TAB */
     int curved;               /* the tabulated y varies by more than 5 cm */
+    double range;             /* max |y(s) - y(0)| over the table */
 } path_t;
 
 static double beta(double u)
@@ -144,6 +145,7 @@ static void path_table(path_t *pa, double s_max)
         hi = cormp_max(hi, pa->tab[j]);
     }
     pa->curved = hi - lo > 0.05;
+    pa->range = cormp_max(hi - pa->tab[0], pa->tab[0] - lo);
 }
 
 static double path_y_fast(const path_t *pa, double s)
@@ -159,14 +161,6 @@ static double path_y_fast(const path_t *pa, double s)
     j = (int)f;
     f -= (double)j;
     return pa->tab[j] + f * (pa->tab[j + 1] - pa->tab[j]);
-}
-
-static void fill_path(const path_t *pa, cormp_traj_t *tr, int n)
-{
-    int k;
-    for (k = 0; k < n; k++) {
-        tr->y[k] = path_y(pa, tr->s[k]);
-    }
 }
 
 /* Objects that may lead the ego on this maneuver: ahead at some sample and
@@ -215,7 +209,11 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         }
         g = dx - pr->hx - hx_e;
         if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
-            double y_meet = path->curved ? path_y_fast(path, s + cormp_max(g, 0.0)) : path->tab[0];
+            double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_e;
+            if (off >= path->range) {
+                continue; /* clear of anything the path can reach */
+            }
+            y_meet = path->curved ? path_y_fast(path, s + cormp_max(g, 0.0)) : path->tab[0];
             if (fabs(pr->y[k] - y_meet) >= pr->hy + hy_e) {
                 continue;
             }
@@ -464,12 +462,17 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         double smax = cormp_max(D, tr->s[n - 1] + p->crowd_ahead_m + 60.0);
         int same = fabs(D - path.D) < 1e-9 && fabs(smax - path.s_max) < 1e-9;
         path.D = D;
-        fill_path(&path, tr, n);
         tr->path_smax_m = smax;
         if (!same) {
             path_table(&path, smax); /* the estimate's table is exact when D did not change */
         }
         memcpy(tr->ytab, path.tab, sizeof tr->ytab);
+        /* samples from the table: linear interpolation between 33 points is
+         * within about 1 cm of the cubic for a lane change (h^2 y'' / 8) */
+        for (k = 0; k < n; k++) {
+            tr->y[k] = path_y_fast(&path, tr->s[k]);
+        }
+        tr->y[0] = path_y(&path, 0.0);
     }
     {
         double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
@@ -477,7 +480,9 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         tr->slope_max = 1.5 * fabs(dy) / D;
         int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
         for (k = 0; k < n; k++) {
-            if (!flat) {
+            if (!flat && (k % 4 == 0 || k == n - 1)) {
+                /* the peak of v^2 |y''|: every 4th sample is enough for a
+                 * resource (|y''| of a cubic is linear in s) */
                 alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&path, tr->s[k])));
             }
             if (target_lane == sc->ego_lane && tr->s[k] <= l0->x_end_m &&
@@ -656,6 +661,8 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                         cormp_eval_t *ev)
 {
     int i, k, n = (int)sc->n_samples, collide = 0, curved;
+    /* a meeting-point clearance above this changes nothing (mu_lat = 1, no TTC) */
+    const double lat_need = cormp_max(p->safe_lat_m, p->inflate_lat_m);
     double hx_e = 0.5 * w->ego.length_m;
     double hy_e = 0.5 * w->ego.width_m + (is_lateral(m) ? hx_e * tr->slope_max : 0.0);
     double ylo = tr->y[0], yhi = tr->y[0], T = (double)(n - 1) * p->dt_s;
@@ -680,6 +687,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         }
         curved = thi - tlo > 0.05;
         path.curved = curved;
+        path.range = cormp_max(thi - path.tab[0], path.tab[0] - tlo);
     }
     double v_hi = tr->v[0], v_lo = tr->v[0];
     for (k = 1; k < n; k++) {
@@ -717,7 +725,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             }
             latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
             lat_meet = latc;
-            if (dx > 0.0 && curved) {
+            if (dx > 0.0 && curved && latc - path.range < lat_need + unc) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
