@@ -120,6 +120,9 @@ def make_track(obstacle, dt: float, n_steps_static: int = 0) -> Track:
         yaw = np.repeat(yaw, n_steps_static)
         vel = np.zeros(n_steps_static)
     length, width = _shape_size(obstacle.obstacle_shape)
+    shift = float(getattr(obstacle.obstacle_shape, "origin_x_shift", 0.0) or 0.0)
+    if shift != 0.0:  # the state is given at an origin shifted from the footprint centre
+        pos = pos - shift * np.stack([np.cos(yaw), np.sin(yaw)], axis=1)
     return Track(int(obstacle.obstacle_id), _obstacle_class(obstacle.obstacle_type), length, width,
                  steps, pos, yaw, vel)
 
@@ -251,6 +254,19 @@ class Road:
                 if self._type[p] == cl.LANE_EXIT:
                     return cl.LANE_EXIT
         return t
+
+    def restricted(self, i: int) -> int:
+        """1 when a car may not enter lanelet i: shoulder, bus lane, restricted, sidewalk, bicycle
+        lane, parking, or road users given without vehicles/cars."""
+        l = self.ll[i]
+        names = {getattr(t, "name", str(t)).upper() for t in (l.lanelet_type or ())}
+        if names & {"SHOULDER", "BUS_LANE", "BUS_STOP", "RESTRICTED", "RESTRICTED_AREA", "SIDEWALK",
+                    "BICYCLE_LANE", "PARKING", "BORDER", "CROSSWALK"}:
+            return 1
+        users = {getattr(u, "name", str(u)).upper() for u in (l.user_one_way or ())}
+        if users and not users & {"VEHICLE", "CAR", "MOTORCYCLE", "TAXI", "PRIORITY_VEHICLE"}:
+            return 1
+        return 0
 
     def marks(self, i: int) -> tuple[int, int]:
         l = self.ll[i]
@@ -541,12 +557,15 @@ def fit_lane(line_xy: np.ndarray, real_start: bool, real_end: bool, ex, ey, yaw,
 
 
 class Converter:
-    def __init__(self, scenario_path: str, opt: Options | None = None):
-        from commonroad.common.file_reader import CommonRoadFileReader
-        self.path = str(scenario_path)
-        self.name = Path(scenario_path).stem
+    def __init__(self, scenario_path: str | None, opt: Options | None = None, scenario=None, name: str = ""):
+        """Read the CommonRoad file at scenario_path (or take an already loaded `scenario`)."""
+        self.path = str(scenario_path) if scenario_path else ""
+        self.name = Path(scenario_path).stem if scenario_path else (name or "scenario")
         self.opt = opt or Options()
-        self.scenario, _ = CommonRoadFileReader(self.path).open()
+        if scenario is None:
+            from commonroad.common.file_reader import CommonRoadFileReader
+            scenario, _ = CommonRoadFileReader(self.path).open()
+        self.scenario = scenario
         self.dt = float(self.scenario.dt)
         net = self.scenario.lanelet_network
         has_signs = any(True for _ in net.traffic_signs)
@@ -638,7 +657,7 @@ class Converter:
                     lm.mark_left, lm.mark_right = road.marks(lid)
                     lm.speed_limit_mps = float(road.limit[lid])
                     lm.type = road.lane_type(lid)
-                    lm.restricted = 1 if lm.type in (cl.LANE_SHOULDER, cl.LANE_EMERGENCY) else 0
+                    lm.restricted = road.restricted(lid)
                 lane_ids_seen.append({int(rel): int(road.lane[lid]) for rel, lid, _ in lanes})
                 # --- ego
                 e = t.ego_msg_t()
