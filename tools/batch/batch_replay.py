@@ -10,7 +10,7 @@
 3. sums the replays' summary.json: per direction the driver's lane changes, how many each planner
    (cormp, MOBIL, SM1, utility) proposed within the window before the driver made them (share), the
    mean lead time (over the matched changes), the lane changes proposed that the driver never made,
-   and the efficiency (average speed and acceleration, weighted by the replays' cycles); prints the
+   and the efficiency (average speed and acceleration, weighted by the replays' valid cycles); prints the
    table and writes it as JSON (DIR/aggregate.json unless --json).
 
 Both stages run -j N processes at a time (default: the cores this process may use) and show their
@@ -85,13 +85,14 @@ def aggregate(summaries: list[dict]) -> dict:
                 acc[p][d]["lead_sum"] += float(x.get("mean_lead_s", 0.0)) * m
             for d in ("left", "right"):
                 pnm[p][d] += int(a.get("proposed_not_made", {}).get(d, 0))
+        w = int(s.get("valid_cycles", cycles))  # the replay averages over its valid cycles
         for r in EFF_ROWS:
             e = s.get("efficiency", {}).get(r)
-            if e is None or cycles <= 0:
+            if e is None or w <= 0:
                 continue
-            eff[r]["w"] += cycles
-            eff[r]["speed"] += float(e.get("avg_speed_mps", 0.0)) * cycles
-            eff[r]["accel"] += float(e.get("avg_accel_mps2", 0.0)) * cycles
+            eff[r]["w"] += w
+            eff[r]["speed"] += float(e.get("avg_speed_mps", 0.0)) * w
+            eff[r]["accel"] += float(e.get("avg_accel_mps2", 0.0)) * w
     for p in PLANNERS:
         out = {}
         for d in ("left", "right"):
@@ -201,7 +202,8 @@ def main(argv=None) -> int:
         i = argv.index("--")
         argv, extra = argv[:i], argv[i + 1:]
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("folder", help="folder of CommonRoad scenario files (*.xml)")
+    ap.add_argument("folder", help="folder of CommonRoad scenario files (*.xml), or a folder name in "
+                    "$CORMP_DATA_DIR (default ../shared/data beside the repository)")
     ap.add_argument("-j", "--jobs", type=int, default=default_jobs(), help="processes at a time (default: cores)")
     ap.add_argument("--max-vehicles", type=int, default=0, help="convert only the first N vehicles per scenario")
     ap.add_argument("--out", help="work folder (default out/batch/<folder name>)")
@@ -213,6 +215,10 @@ def main(argv=None) -> int:
                          "long (default 0.9 s: 10 samples at 0.1 s, the definition the NGSIM data's counts use)")
     a = ap.parse_args(argv)
     folder = Path(a.folder)
+    if not folder.is_dir():  # a bare name: look in $CORMP_DATA_DIR (default ../shared/data beside the repo)
+        data = Path(os.environ.get("CORMP_DATA_DIR") or REPO.parent / "shared" / "data")
+        if (data / a.folder).is_dir():
+            folder = data / a.folder
     scenarios = sorted(folder.glob("*.xml"))
     if not scenarios:
         print(f"batch_replay: no *.xml scenarios in {folder}", file=sys.stderr)
