@@ -24,12 +24,20 @@
  *  APRIORI     1 - lateral distance between the centres of L_ap and the reached lane
  *              / (ap_lanes_zero lane widths), the denominator halved (pull doubled)
  *              when a valid route needs L_ap within ap_urgent_m.
- *  ENERGY      dE = 1/2 m (v_b^2 - v_a^2) when the maneuver ends faster than it starts,
- *              0 when it decelerates (braking energy is not recovered: no credit);
- *              mu = 1 - dE / (1/2 m v_lim^2). The paper prints 1/2 m (v_b - v_a)^2, which
- *              is not a kinetic energy change (it charges 10->11 m/s like 0->1 m/s, and
- *              is the same for speeding up and slowing down); the difference of squares
- *              is the kinetic energy the drive must supply.
+ *  ENERGY      dE = 1/2 m (v_b^2 - v_0^2) for the kinetic energy gained above v_0 =
+ *              max(v_a, v_keep), 0 when the maneuver does not end above v_0;
+ *              mu = 1 - dE / (1/2 m v_lim^2). v_a, v_b: speed at the start and the end;
+ *              v_keep = min(v_pot, v_lim), the speed the reached lane lets the ego keep
+ *              (v_pot as for OBJECTIVE). Kinetic energy is charged when it is gained
+ *              beyond what the lane lets the ego keep, i.e. when it will have to be
+ *              braked away again (accelerating toward a slower lead or a stopped
+ *              obstacle, speeding up only to slow down); decelerating costs 0 (design).
+ *              With the design's plain dE = 1/2 m (v_b^2 - v_a^2) every acceleration is a
+ *              loss, and the Fuel-efficient profile (energy first) never moved off from a
+ *              standstill: getting up to the lane's speed is the price of any progress,
+ *              not a waste. The paper prints 1/2 m (v_b - v_a)^2, which is not a kinetic
+ *              energy change (it charges 10->11 m/s like 0->1 m/s and is the same for
+ *              speeding up and slowing down); the difference of squares is.
  *  CROWDEDNESS 1 - min(1, sum of weights of the objects predicted in the reached lane
  *              within [-crowd_behind_m, +crowd_ahead_m] of the ego's end position /
  *              crowd_ref); weight = class weight (truck 2, car/static/unknown 1,
@@ -71,9 +79,10 @@ double cormp_mu_apriori(const cormp_params_t *p, double lateral_dist_m, double l
     return cormp_clamp(1.0 - fabs(lateral_dist_m) / zero, 0.0, 1.0);
 }
 
-double cormp_mu_energy(const cormp_params_t *p, double v_start, double v_end, double v_limit)
+double cormp_mu_energy(const cormp_params_t *p, double v_start, double v_end, double v_keep, double v_limit)
 {
-    double de = v_end > v_start ? 0.5 * p->mass_kg * (v_end * v_end - v_start * v_start) : 0.0;
+    double v0 = cormp_max(v_start, cormp_min(v_keep, v_limit));
+    double de = v_end > v0 ? 0.5 * p->mass_kg * (v_end * v_end - v0 * v0) : 0.0;
     double ref = 0.5 * p->mass_kg * v_limit * v_limit;
     return cormp_clamp(1.0 - de / ref, 0.0, 1.0);
 }
@@ -156,7 +165,7 @@ void cormp_evaluate(const cormp_params_t *p, const cormp_world_t *w, const cormp
     ev->mu[CORMP_R_OBJECTIVE] = cormp_mu_objective(s_end, tr->v[n - 1], v_sus, vlim, T);
     ev->mu[CORMP_R_APRIORI] =
         cormp_mu_apriori(p, cormp_lane_y(lap, 0.0) - cormp_lane_y(lt, 0.0), l0->width_m, urgent);
-    ev->mu[CORMP_R_ENERGY] = cormp_mu_energy(p, tr->v[0], tr->v[n - 1], vlim);
+    ev->mu[CORMP_R_ENERGY] = cormp_mu_energy(p, tr->v[0], tr->v[n - 1], v_sus, vlim);
     ev->mu[CORMP_R_CROWDEDNESS] = cormp_mu_crowd(p, crowd);
     for (r = 0; r < CORMP_N_RESOURCES; r++) {
         ev->state[r] = cormp_state_of(p, ev->mu[r]);

@@ -326,6 +326,25 @@ static void slower_lead_aggressive_overtakes_where_regular_follows(void **state)
     assert_true(sim.X > sim.obj[0].X); /* aggressive is ahead of the lead at the end */
 }
 
+/* Every profile drives off from a standstill on a free road and settles at
+ * the limit (getting up to speed is not a waste of energy, even for the
+ * Fuel-efficient profile that ranks energy first). */
+static void every_profile_drives_off_from_standstill_to_the_limit(void **state)
+{
+    int prof, i;
+    (void)state;
+    for (prof = 0; prof < CORMP_PROFILE_CUSTOM; prof++) {
+        start(prof);
+        sim_init(&sim, 1, 14.0);
+        sim.v = 0.0;
+        for (i = 0; i < 300; i++) {
+            (void)cycle();
+            assert_true(sim.v <= 14.0 + 1e-6);
+        }
+        assert_true(sim.v > 13.5);
+    }
+}
+
 /* Two contexts fed the same inputs give byte-identical outputs. */
 static void identical_input_twice_gives_identical_output_bytes(void **state)
 {
@@ -381,6 +400,7 @@ int main(void)
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
         cmocka_unit_test(slower_lead_aggressive_overtakes_where_regular_follows),
+        cmocka_unit_test(every_profile_drives_off_from_standstill_to_the_limit),
         cmocka_unit_test(identical_input_twice_gives_identical_output_bytes),
         cmocka_unit_test(profile_switch_takes_effect_next_cycle),
     };

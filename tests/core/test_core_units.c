@@ -241,14 +241,19 @@ static void apriori_mu_is_one_in_the_lane_zero_at_ap_lanes_zero_widths_and_doubl
     NEAR(cormp_mu_apriori(&P, 1.75, 3.5, 1), 0.5, 1e-12);
 }
 
-static void energy_mu_charges_kinetic_energy_gained_and_nothing_for_braking(void **state)
+static void energy_mu_charges_kinetic_energy_gained_beyond_what_the_lane_keeps(void **state)
 {
     (void)state;
-    NEAR(cormp_mu_energy(&P, 10.0, 10.0, 20.0), 1.0, 1e-12);
-    NEAR(cormp_mu_energy(&P, 15.0, 5.0, 20.0), 1.0, 1e-12); /* decelerating: 0 J */
-    NEAR(cormp_mu_energy(&P, 0.0, 20.0, 20.0), 0.0, 1e-12); /* 0 to the limit: all of it */
-    /* 10 -> 14.142 m/s adds 1/2 m (200 - 100) = 1/4 of 1/2 m 400 */
-    NEAR(cormp_mu_energy(&P, 10.0, sqrt(200.0), 20.0), 0.75, 1e-9);
+    /* nothing ahead (v_keep = limit): getting up to the limit costs nothing */
+    NEAR(cormp_mu_energy(&P, 0.0, 20.0, 20.0, 20.0), 1.0, 1e-12);
+    NEAR(cormp_mu_energy(&P, 15.0, 5.0, 0.0, 20.0), 1.0, 1e-12); /* decelerating: 0 J */
+    /* a stopped obstacle ahead (v_keep = 0): 0 to the limit is all of it */
+    NEAR(cormp_mu_energy(&P, 0.0, 20.0, 0.0, 20.0), 0.0, 1e-12);
+    /* 10 -> 14.142 m/s behind a 10 m/s lead adds 1/2 m (200 - 100) = 1/4 of 1/2 m 400 */
+    NEAR(cormp_mu_energy(&P, 10.0, sqrt(200.0), 10.0, 20.0), 0.75, 1e-9);
+    /* only the part above the lead's speed counts: 5 -> 14.142 behind a 10 m/s lead */
+    NEAR(cormp_mu_energy(&P, 5.0, sqrt(200.0), 10.0, 20.0), 0.75, 1e-9);
+    NEAR(cormp_mu_energy(&P, 10.0, 10.0, 0.0, 20.0), 1.0, 1e-12);
 }
 
 static void crowdedness_mu_is_one_empty_and_zero_at_crowd_ref(void **state)
@@ -804,7 +809,7 @@ int main(void)
         T(comfort_mu_is_one_at_full_anchor_zero_at_zero_anchor_linear_between),
         T(objective_mu_is_one_at_the_limit_and_zero_standing_still),
         T(apriori_mu_is_one_in_the_lane_zero_at_ap_lanes_zero_widths_and_doubles_when_urgent),
-        T(energy_mu_charges_kinetic_energy_gained_and_nothing_for_braking),
+        T(energy_mu_charges_kinetic_energy_gained_beyond_what_the_lane_keeps),
         T(crowdedness_mu_is_one_empty_and_zero_at_crowd_ref),
         T(safety_mu_is_gap_over_rss_distance_or_lateral_clearance),
         T(resource_states_follow_the_thresholds),
