@@ -126,9 +126,12 @@ typedef struct {
                                     when stopping before it needs at most this (v^2 / 2d). */
     double speed_tol_mps;        /* m/s, default 0: allowed overshoot of the speed limit (rule SPEED_LIMIT). */
 
-    /* ---- energy resource: dE = m (v_b^2 - v_a^2) / 2 when v_b > v_a, else 0;
-     *      mu = 1 - dE / (m v_lim^2 / 2). (The paper prints m (v_b - v_a)^2 / 2, not a kinetic
-     *      energy change.) m cancels in mu; it is kept so that dE has its unit. ---- */
+    /* ---- energy resource: dE = m (v_b^2 - v_0^2) / 2 when v_b > v_0 = max(v_a, v_keep), else 0;
+     *      mu = 1 - dE / (m v_lim^2 / 2); v_keep is the speed the reached lane lets the ego keep
+     *      (the nearest lead's speed, or the limit): kinetic energy that will have to be braked
+     *      away is charged, getting up to the lane's speed is not (see evaluation.c for why).
+     *      (The paper prints m (v_b - v_a)^2 / 2, not a kinetic energy change.)
+     *      m cancels in mu; it is kept so that dE has its unit. ---- */
     double mass_kg;              /* kg, default 1800 (a mid-size car, DESIGN) */
 
     /* ---- a-priori lane resource: mu = 1 - |y(L_ap) - y(reached lane)| / (ap_lanes_zero lane widths) ---- */
