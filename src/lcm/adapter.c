@@ -657,6 +657,11 @@ static int channel_stale(const cormp_adapter_t *ad, int ch, int64_t now_us)
     return lim > 0 && now_us - c->utime_us > lim;
 }
 
+static int64_t restart_gap_us(const cormp_adapter_t *ad, int ch)
+{
+    return ad->cfg.stale_us[ch] > 0 ? ad->cfg.stale_us[ch] : 1000000;
+}
+
 static int classify(cormp_adapter_t *ad, int ch, const void *data, int len, int64_t now_us)
 {
     const cormp_adapter_channel_t *c = &ad->ch[ch];
@@ -684,8 +689,9 @@ static int classify(cormp_adapter_t *ad, int ch, const void *data, int len, int6
         return CORMP_RX_UTIME;
     }
     /* A publisher that restarted counts from the beginning again; accept
-     * that once its channel has gone stale, never while it is fresh. */
-    if (c->have && seq <= c->seq && !(ad->cfg.stale_us[ch] > 0 && channel_stale(ad, ch, now_us))) {
+     * that once its channel has been silent for its staleness limit (1 s
+     * for a channel without one), never while it is fresh. */
+    if (c->have && seq <= c->seq && now_us - c->utime_us <= restart_gap_us(ad, ch)) {
         return CORMP_RX_SEQ;
     }
     return check_content(ad, ch);

@@ -198,8 +198,9 @@ int cormp_adapter_channel_of(const cormp_adapter_t *ad, const char *channel_name
  * Checks, in this order: size (len 8..CORMP_MSG_MAX_BYTES), fingerprint,
  * decode and exact size, counts, utime not in the future (> now_us +
  * max_future_us) and strictly after the last accepted one, sequence number
- * strictly increasing (restarts are accepted once the channel has gone
- * stale, i.e. after a publisher restart), then per field: finite numbers,
+ * strictly increasing (a restart from a lower number is accepted once the
+ * channel has been silent for its staleness limit, 1 s for a channel
+ * without one: a restarted publisher), then per field: finite numbers,
  * enums in range, documented ranges and the core's plausibility bounds
  * (speed <= 100 m/s, |coordinates| <= 1e4 m, ...), unique ids, an ego lane.
  */

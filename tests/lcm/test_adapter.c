@@ -410,6 +410,14 @@ static void test_seq_must_increase_and_may_restart_after_stale(void **state)
     testmsg_ego(&ego, T0 + 400000, 1);
     assert_int_equal(send_ego(T0 + 400000), CORMP_OK);
     assert_int_equal(ad.ch[CORMP_CH_EGO].seq, 1);
+
+    /* the command channel has no staleness limit: a restart after 1 s */
+    testmsg_command(&cmd, T0, 50, 1, -1);
+    assert_int_equal(send_cmd(T0), CORMP_OK);
+    testmsg_command(&cmd, T0 + 500000, 1, 0, -1);
+    assert_int_equal(send_cmd(T0 + 500000), CORMP_ERR_SEQUENCE);
+    testmsg_command(&cmd, T0 + 1500000, 1, 0, -1);
+    assert_int_equal(send_cmd(T0 + 1500000), CORMP_OK);
 }
 
 static void test_future_utime(void **state)
