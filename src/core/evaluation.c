@@ -12,15 +12,19 @@
  *  COMFORT     min(mu_lin(peak |a_lon|; comfort_lon_full, comfort_lon_zero),
  *                  mu_lin(peak |a_lat|; comfort_lat_full, comfort_lat_zero)),
  *              mu_lin(x; f, z) = 1 for x <= f, 0 for x >= z, linear between.
- *  OBJECTIVE   progress over two horizons relative to driving at the limit:
- *                mu = [s_T + T (v_T + v_pot) / 2] / (2 v_lim T), clamped to [0, 1]
- *              s_T, v_T: distance and speed at the end of the horizon T; v_pot: the
- *              speed the reached lane lets the ego keep after it (v_lim, or the speed of
- *              the nearest object ahead in that lane within crowd_ahead_m of the end
- *              position). The design's measure s_T / (v_lim T) is the first half; the
- *              second horizon, blending from v_T to v_pot, is what tells a lane blocked
- *              by a stopped car 80 m ahead, or a slow lead, from a free one, and rewards
- *              getting back up to speed after a stop, which a 4 s horizon alone cannot.
+ *  OBJECTIVE   progress over two horizons relative to driving at the reference speed:
+ *                mu = [s_T + T v_eff] / (2 v_ref T), clamped to [0, 1],
+ *                v_eff = min(v_pot, v_T + accel_mps2 T)
+ *              s_T, v_T: distance and speed at the end of the horizon T; v_pot: the speed
+ *              the reached lane lets the ego keep after it (its limit, or the speed of the
+ *              nearest object ahead in that lane within crowd_ahead_m of the end position);
+ *              v_eff: what the ego can be doing over the next horizon (its end speed plus
+ *              one horizon of normal acceleration, capped by v_pot); v_ref: the highest limit
+ *              of the ego lane and its neighbours, the same for all six maneuvers so that
+ *              they are compared on one scale. The design's measure s_T / (v_lim T) is the
+ *              first half; the second horizon is what tells a lane blocked by a stopped car
+ *              80 m ahead, or by a slow lead, from a free one, and what makes crawling at
+ *              walking pace after a stop a poor choice, which a 4 s horizon alone cannot.
  *  APRIORI     1 - lateral distance between the centres of L_ap and the reached lane
  *              / (ap_lanes_zero lane widths), the denominator halved (pull doubled)
  *              when a valid route needs L_ap within ap_urgent_m.
@@ -67,10 +71,12 @@ double cormp_mu_comfort(const cormp_params_t *p, double a_lon_peak, double a_lat
                      cormp_mu_linear_down(fabs(a_lat_peak), p->comfort_lat_full_mps2, p->comfort_lat_zero_mps2));
 }
 
-double cormp_mu_objective(double dist_m, double v_end, double v_pot, double v_limit, double horizon_s)
+double cormp_mu_objective(double dist_m, double v_end, double v_pot, double v_ref, double horizon_s,
+                          double accel_mps2)
 {
-    double reach = dist_m + horizon_s * cormp_min(v_end, cormp_min(v_pot, v_limit));
-    return cormp_clamp(reach / (2.0 * v_limit * horizon_s), 0.0, 1.0);
+    double v_eff = cormp_min(v_pot, v_end + accel_mps2 * horizon_s);
+    double reach = dist_m + horizon_s * cormp_max(0.0, v_eff);
+    return cormp_clamp(reach / (2.0 * v_ref * horizon_s), 0.0, 1.0);
 }
 
 double cormp_mu_apriori(const cormp_params_t *p, double lateral_dist_m, double lane_width_m, int urgent)
@@ -162,7 +168,17 @@ void cormp_evaluate(const cormp_params_t *p, const cormp_world_t *w, const cormp
 
     ev->mu[CORMP_R_SAFETY] = cormp_clamp(tr->mu_safety, 0.0, 1.0);
     ev->mu[CORMP_R_COMFORT] = cormp_mu_comfort(p, tr->a_lon_peak_mps2, tr->a_lat_peak_mps2);
-    ev->mu[CORMP_R_OBJECTIVE] = cormp_mu_objective(s_end, tr->v[n - 1], v_sus, vlim, T);
+    {
+        double v_ref = l0->speed_limit_mps;
+        int rel;
+        for (rel = -1; rel <= 1; rel += 2) {
+            int l = cormp_lane_of_rel(sc, (int)l0->rel_index + rel);
+            if (l >= 0) {
+                v_ref = cormp_max(v_ref, w->lane[l].speed_limit_mps);
+            }
+        }
+        ev->mu[CORMP_R_OBJECTIVE] = cormp_mu_objective(s_end, tr->v[n - 1], v_sus, v_ref, T, p->accel_mps2);
+    }
     ev->mu[CORMP_R_APRIORI] =
         cormp_mu_apriori(p, cormp_lane_y(lap, 0.0) - cormp_lane_y(lt, 0.0), l0->width_m, urgent);
     ev->mu[CORMP_R_ENERGY] = cormp_mu_energy(p, tr->v[0], tr->v[n - 1], v_sus, vlim);

@@ -18,7 +18,7 @@
  *        standstill_gap_m; end of the lane), else stop_decel_mps2; b is raised in at most
  *        CORMP_STOP_ITER steps when the jerk-limited ramp overshoots, and the maneuver is
  *        rejected DYNAMICS if it would need more than |a_min|
- *   CLL/CLR  min(accel, g (cap - v)) when the target lane has no lead within
+ *   CLL/CLR  min(accel, g (cap - v)) when the target lane has no slower lead within
  *        crowd_ahead_m, else min(0, g (cap - v))
  * and for every maneuver min(target, follow), the lead-following law
  *   d_des = time_gap_s v + standstill_gap_m
@@ -391,8 +391,10 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         pf.target_free = 1;
         for (c = 0; c < nc; c++) {
             const cormp_pred_t *pr = &sc->pred[idx[c]];
+            /* "free" = no slower lead within reach: behind a faster one the
+             * change may still speed up, the lead-following law caps it */
             if ((pr->lane == target_lane || pr->lane_end == target_lane) && pr->x[0] > 0.0 &&
-                pr->x[0] < v0 * T + p->crowd_ahead_m) {
+                pr->x[0] < v0 * T + p->crowd_ahead_m && pr->vx <= v0) {
                 pf.target_free = 0;
             }
         }

@@ -77,7 +77,8 @@ double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front
 /* ---- phase 3: evaluation (evaluation.c) ---- */
 double cormp_mu_linear_down(double x, double full, double zero); /* 1 at <= full, 0 at >= zero */
 double cormp_mu_comfort(const cormp_params_t *p, double a_lon_peak, double a_lat_peak);
-double cormp_mu_objective(double dist_m, double v_end, double v_pot, double v_limit, double horizon_s);
+double cormp_mu_objective(double dist_m, double v_end, double v_pot, double v_ref, double horizon_s,
+                          double accel_mps2);
 double cormp_mu_apriori(const cormp_params_t *p, double lateral_dist_m, double lane_width_m, int urgent);
 double cormp_mu_energy(const cormp_params_t *p, double v_start, double v_end, double v_keep, double v_limit);
 double cormp_mu_crowd(const cormp_params_t *p, double weighted_count);

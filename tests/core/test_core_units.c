@@ -223,12 +223,15 @@ static void objective_mu_is_one_at_the_limit_and_zero_standing_still(void **stat
 {
     (void)state;
     /* 4 s at the 20 m/s limit in a free lane */
-    NEAR(cormp_mu_objective(80.0, 20.0, 20.0, 20.0, 4.0), 1.0, 1e-12);
-    NEAR(cormp_mu_objective(0.0, 0.0, 20.0, 20.0, 4.0), 0.0, 1e-12);
-    /* half the limit: half the progress */
-    NEAR(cormp_mu_objective(40.0, 10.0, 20.0, 20.0, 4.0), 0.5, 1e-12);
+    NEAR(cormp_mu_objective(80.0, 20.0, 20.0, 20.0, 4.0, 1.0), 1.0, 1e-12);
+    /* standing still behind a stopped obstacle */
+    NEAR(cormp_mu_objective(0.0, 0.0, 0.0, 20.0, 4.0, 1.0), 0.0, 1e-12);
+    /* half the limit with a lead at half the limit: half */
+    NEAR(cormp_mu_objective(40.0, 10.0, 10.0, 20.0, 4.0, 1.0), 0.5, 1e-12);
     /* at the limit but the lane is blocked (potential 0): only the horizon counts */
-    NEAR(cormp_mu_objective(80.0, 20.0, 0.0, 20.0, 4.0), 0.5, 1e-12);
+    NEAR(cormp_mu_objective(80.0, 20.0, 0.0, 20.0, 4.0, 1.0), 0.5, 1e-12);
+    /* at 10 m/s in a free lane: the next horizon may reach 14 m/s */
+    NEAR(cormp_mu_objective(40.0, 10.0, 20.0, 20.0, 4.0, 1.0), (40.0 + 56.0) / 160.0, 1e-12);
 }
 
 static void apriori_mu_is_one_in_the_lane_zero_at_ap_lanes_zero_widths_and_doubles_when_urgent(void **state)
