@@ -6,7 +6,8 @@
 
 1. converts each scenario (FOLDER/*.xml) with tools/convert/commonroad2lcm.py, each recorded vehicle
    in turn as the ego (--max-vehicles N: the first N of each scenario), into DIR/logs/;
-2. replays each log with cormp-replay into DIR/runs/<log>/;
+2. replays each log with cormp-replay into DIR/runs/<log>/ (summary.json and summary.txt kept;
+   --keep-runs keeps the per-cycle files too: about 1 GB for the US-101 dev folder);
 3. sums the replays' summary.json: per direction the driver's lane changes, how many each planner
    (cormp, MOBIL, SM1, utility) proposed within the window before the driver made them (share), the
    mean lead time (over the matched changes), the lane changes proposed that the driver never made,
@@ -157,13 +158,19 @@ def _convert_scenario(args):
     return path, out
 
 
-def _replay(replay: Path, log: str, rundir: Path, extra: list[str]):
+BULKY = ("out.lcmlog", "cycles.csv", "cycles.jsonl")
+
+
+def _replay(replay: Path, log: str, rundir: Path, extra: list[str], keep: bool = False):
     rundir.mkdir(parents=True, exist_ok=True)
     cmd = [str(replay), "--quiet", "--out", str(rundir)] + extra + [log]
     p = subprocess.run(cmd, capture_output=True, text=True)
     summ = rundir / "summary.json"
     if p.returncode != 0 or not summ.is_file():
         return log, None, (p.stderr.strip() or f"exit {p.returncode}")
+    if not keep:  # the per-cycle outputs of 1000+ replays take about 1 GB: keep the summaries only
+        for name in BULKY:
+            (rundir / name).unlink(missing_ok=True)
     try:
         return log, json.loads(summ.read_text()), None
     except json.JSONDecodeError as exc:
@@ -210,6 +217,8 @@ def main(argv=None) -> int:
     ap.add_argument("--replay", help="cormp-replay binary (default $CORMP_REPLAY, <build>/tools/replay/cormp-replay)")
     ap.add_argument("--json", help="aggregate JSON file (default <out>/aggregate.json)")
     ap.add_argument("--skip-convert", action="store_true", help="reuse the logs already in <out>/logs")
+    ap.add_argument("--keep-runs", action="store_true",
+                    help="keep every replay's out.lcmlog and cycles files (default: summaries only)")
     ap.add_argument("--hold", default="0.9",
                     help="cormp-replay --hold: a driver lane change counts once the new lane is kept this "
                          "long (default 0.9 s: 10 samples at 0.1 s, the definition the NGSIM data's counts use)")
@@ -262,7 +271,7 @@ def main(argv=None) -> int:
     summaries, failures = [], []
     prog = Progress("replay", len(logs))
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        futs = [ex.submit(_replay, replay, lg, rundir / Path(lg).stem, extra) for lg, _, _ in logs]
+        futs = [ex.submit(_replay, replay, lg, rundir / Path(lg).stem, extra, a.keep_runs) for lg, _, _ in logs]
         for f in as_completed(futs):
             log, summ, err = f.result()
             if summ is None:
