@@ -130,7 +130,9 @@ void cormp_fallback(cormp_ctx_t *ctx, int64_t now_us, uint8_t reason, cormp_outp
     out->cycle = ctx->cycle;
     out->now_us = now_us;
     out->ap_lane_rel = 0;
-    cormp_fill_fallback(ctx, reason, status_of_reason(reason), out);
+    /* nothing was evaluated: every maneuver says so, whatever the reason */
+    cormp_fill_fallback(ctx, CORMP_FB_INVALID_INPUT, status_of_reason(reason), out);
+    out->fallback = reason;
 }
 
 /* Update the lane change bookkeeping from the new snapshot (lane ids). */
