@@ -4,6 +4,9 @@
 #    every build, under the sanitizer build and valgrind too;
 #  - gates_fuzz_regress_<harness>: inputs that once broke an invariant (fuzz/regress/<harness>);
 #  - gates_faults: fault injection on the real cormpd over udpm (label udpm);
+#    ports 7840-7849 and 7870-7889 (each with its own multicast group): Linux delivers a
+#    group's datagrams to every socket bound to the port, so they stay clear of the
+#    ports other tests use (7811-7813).
 #  - gates_soak_1min: one minute of the soak (label udpm;soak).
 include(${PROJECT_SOURCE_DIR}/fuzz/harnesses.cmake)
 cormp_fuzz_harnesses("_regress" "${PROJECT_SOURCE_DIR}/fuzz/standalone.c" "")
@@ -24,7 +27,7 @@ if(TARGET cormpd)
 
   add_executable(test_faults test_faults.c)
   target_link_libraries(test_faults PRIVATE cormp_gates_gd cormp_lcm PkgConfig::CMOCKA cormp_warnings m)
-  add_test(NAME gates_faults COMMAND test_faults $<TARGET_FILE:cormpd> 7810)
+  add_test(NAME gates_faults COMMAND test_faults $<TARGET_FILE:cormpd> 7840)
   set_tests_properties(gates_faults PROPERTIES LABELS "gates;udpm" TIMEOUT 120)
 
   add_executable(cormp-gates-soak soak.c)

@@ -76,6 +76,9 @@ static void on_maneuver(const lcm_recv_buf_t *rbuf, const char *channel, void *u
     if (g->man.fallback != 0) {
         g->n_man_fallback++;
     }
+    if (g->man.fallback >= 0 && g->man.fallback < 4) {
+        g->n_fb[g->man.fallback]++;
+    }
     check_maneuver(g, &g->man);
 }
 

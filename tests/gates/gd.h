@@ -28,6 +28,7 @@ typedef struct {
     /* what arrived */
     int n_man, n_status;
     int n_man_fallback;       /* MANEUVERs with fallback != 0 */
+    int n_fb[4];              /* MANEUVERs by fallback reason (cormp_fallback_t) */
     cormp_maneuver_msg_t man; /* the latest */
     cormp_status_msg_t status;
     int64_t last_status_rx_us;

@@ -11,7 +11,9 @@
  *    not exit 0 on SIGTERM within 2 s.
  * Prints one line per sample and a summary.
  *
- *   cormp-gates-soak CORMPD MINUTES [PORT]
+ *   cormp-gates-soak CORMPD MINUTES [PORT [RATE_HZ]]
+ * (RATE_HZ, default 50, is both the input rate and the daemon's rate; the
+ * valgrind gate runs it slower.)
  */
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
@@ -42,7 +44,7 @@ static int64_t total(const int64_t v[6])
 
 int main(int argc, char **argv)
 {
-    double minutes;
+    double minutes, rate;
     int port, fail = 0, rc, tick = 0;
     int64_t t0, end, warm_end, next_sample;
     long rss_base = -1, rss_max = 0, rss_first = -1;
@@ -54,8 +56,13 @@ int main(int argc, char **argv)
     }
     minutes = atof(argv[2]);
     port = argc > 3 ? atoi(argv[3]) : 7870;
+    rate = argc > 4 ? atof(argv[4]) : 50.0;
+    if (!(rate >= 1.0 && rate <= 50.0)) {
+        fprintf(stderr, "soak: RATE_HZ must be in [1, 50]\n");
+        return 2;
+    }
     signal(SIGPIPE, SIG_IGN);
-    if (gd_start(&g, argv[1], port, 50, "[inputs]\nstale_signals_ms = 500\n") != 0) {
+    if (gd_start(&g, argv[1], port, rate, "[inputs]\nstale_signals_ms = 500\n") != 0) {
         gd_close(&g);
         return 1;
     }
@@ -63,11 +70,11 @@ int main(int argc, char **argv)
     end = t0 + (int64_t)(minutes * 60e6);
     warm_end = t0 + ((int64_t)(minutes * 6e6) > 5000000 ? (int64_t)(minutes * 6e6) : 5000000);
     next_sample = t0 + 5000000;
-    printf("soak: %.2f min, input 50 Hz, cormpd 50 Hz, pid %ld\n", minutes, (long)g.pid);
+    printf("soak: %.2f min, input %g Hz, cormpd %g Hz, pid %ld\n", minutes, rate, rate, (long)g.pid);
     printf("%8s %8s %10s %9s %9s %9s %10s\n", "t_s", "rss_kB", "cycles", "fallbacks", "overruns", "rejected",
            "received");
     while (mono_us() < end) {
-        int64_t next = mono_us() + 20000;
+        int64_t next = mono_us() + (int64_t)(1e6 / rate);
         int ch;
         for (ch = 0; ch < 3; ch++) {
             gd_send_valid(&g, ch, 0);
@@ -108,11 +115,26 @@ int main(int argc, char **argv)
             fflush(stdout);
         }
     }
-    if (gd_fresh_status(&g, 3000) != 0) {
-        printf("soak: no STATUS at the end\n");
-        fail = 1;
+    {
+        /* the last counters: keep the input going until two more STATUS arrive
+         * (waiting in silence would make the inputs stale) */
+        int n0 = g.n_status;
+        int64_t stop_at = mono_us() + 3000000;
+        while (g.n_status < n0 + 2 && mono_us() < stop_at) {
+            int ch;
+            for (ch = 0; ch < 3; ch++) {
+                gd_send_valid(&g, ch, 0);
+            }
+            gd_pump(&g, (int)(1000.0 / rate));
+        }
+        if (g.n_status < n0 + 2) {
+            printf("soak: no STATUS at the end\n");
+            fail = 1;
+        }
     }
-    if (rss_base >= 0 && rss_max - rss_base > 256) {
+    if (getenv("CORMP_GATES_SANITIZED") != NULL) {
+        printf("soak: RSS check skipped (sanitizer build: ASan's quarantine grows by design)\n");
+    } else if (rss_base >= 0 && rss_max - rss_base > 256) {
         printf("soak: FAIL RSS grew from %ld kB to %ld kB after the warm-up\n", rss_base, rss_max);
         fail = 1;
     }
@@ -122,8 +144,10 @@ int main(int argc, char **argv)
         fail = 1;
     }
     if (fallbacks_warm >= 0 && g.status.fallbacks > fallbacks_warm) {
-        printf("soak: FAIL %lld fallbacks after the warm-up on fresh valid input\n",
-               (long long)(g.status.fallbacks - fallbacks_warm));
+        printf("soak: FAIL %lld fallbacks after the warm-up on fresh valid input (MANEUVERs seen: %d invalid "
+               "input, %d none feasible, %d stale; last status %d, ages %lld %lld %lld us)\n",
+               (long long)(g.status.fallbacks - fallbacks_warm), g.n_fb[1], g.n_fb[2], g.n_fb[3], g.man.status,
+               (long long)g.man.input_age_us[0], (long long)g.man.input_age_us[1], (long long)g.man.input_age_us[2]);
         fail = 1;
     }
     if (g.status.overruns > 5 + g.status.cycles / 200) {

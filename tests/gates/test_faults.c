@@ -489,7 +489,7 @@ int main(int argc, char **argv)
         return 2;
     }
     g_cormpd = argv[1];
-    g_port = argc > 2 ? atoi(argv[2]) : 7810;
+    g_port = argc > 2 ? atoi(argv[2]) : 7840;
     signal(SIGPIPE, SIG_IGN);
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
