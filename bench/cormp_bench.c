@@ -10,7 +10,10 @@
  * cycles the objects move at their velocity and are wrapped back into the
  * window, so every cycle sees a different, equally busy scene. The clock is
  * read here, around cormp_step only (the core never reads a clock).
- * Prints per-cycle median, p99 and max in microseconds for each size.
+ * Prints per-cycle median, p99 and max in microseconds for each size. The ego
+ * does not react to its decisions here (the scene is a treadmill), so dense
+ * scenes run into cycles where nothing is feasible; they are counted
+ * ("fallbacks") and timed like the others.
  */
 #define _GNU_SOURCE
 #include <math.h>
@@ -206,7 +209,8 @@ static void usage(void)
 {
     puts("usage: cormp-bench [--cycles N (default 5000)] [--objects K (default: 8, 32 and 64)]\n"
          "                   [--warmup W (default 100)] [--cpu C (pin to one core)]\n"
-         "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds.");
+         "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds.\n"
+         "CORMP_BENCH_EXPLAIN=1 prints the explanation of the first fallback cycles to stderr.");
 }
 
 int main(int argc, char **argv)
