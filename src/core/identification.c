@@ -187,6 +187,17 @@ static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, cons
         }
         idx[c++] = (uint8_t)i;
     }
+    /* sorted by the smallest x each reaches over the horizon, so that the
+     * nearest-lead search can stop early (insertion sort, at most 64) */
+    for (i = 1; i < c; i++) {
+        uint8_t v = idx[i];
+        int j = i - 1;
+        while (j >= 0 && sc->pred[idx[j]].xmin > sc->pred[v].xmin) {
+            idx[j + 1] = idx[j];
+            j--;
+        }
+        idx[j + 1] = v;
+    }
     return c;
 }
 
@@ -204,6 +215,9 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         const cormp_pred_t *pr = &sc->pred[idx[c]];
         double dx = pr->x[k] - s;
         double g;
+        if (found && pr->xmin - s - 25.0 - hx_e > *gap) {
+            break; /* every later candidate is at least this far (25 m: the longest hx) */
+        }
         if (dx <= 0.0) {
             continue;
         }
