@@ -344,6 +344,11 @@ static int run_rate(const char *cormpd, const char *url, const char *prefix, con
         }
         printf("  cormpd VmRSS: first %lld kB, last %lld kB, min %lld, max %lld (%d samples)\n",
                (long long)s_rss_kb[0], (long long)s_rss_kb[n_rss - 1], (long long)lo, (long long)hi, n_rss);
+        printf("  cormpd VmRSS every 5 s (kB):");
+        for (i = 0; i < n_rss; i += 10) {
+            printf(" %lld", (long long)s_rss_kb[i]);
+        }
+        printf("\n");
     }
     return (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? 0 : 1;
 }
