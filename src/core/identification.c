@@ -373,6 +373,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     double hx_e = 0.5 * w->ego.length_m;
 
     memset(&pf, 0, sizeof pf);
+    memset(&path, 0, sizeof path);
     tr->target_lane = (int8_t)target_lane;
     tr->dyn_fail = 0;
     pf.m = m;
@@ -685,6 +686,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     double ttc_min = CORMP_FAR, gap_min = CORMP_FAR, safety = 1.0;
     double margin = cormp_max(p->safe_lat_m, p->inflate_lat_m);
     path_t path;
+    memset(&path, 0, sizeof path);
     path.l0 = &w->lane[sc->ego_lane];
     path.lt = &w->lane[tr->target_lane];
     path.off0 = -cormp_lane_y(path.l0, 0.0);
@@ -824,6 +826,7 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
     {
         path_t pa;
         double D = tr->lc_dist_m, y3;
+        memset(&pa, 0, sizeof pa);
         pa.l0 = &w->lane[sc->ego_lane];
         pa.lt = &w->lane[target];
         pa.off0 = -cormp_lane_y(pa.l0, 0.0);

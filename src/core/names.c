@@ -34,12 +34,12 @@ const char *cormp_profile_str(int p)
 
 static int same_nocase(const char *a, const char *b)
 {
-    size_t i;
-    for (i = 0; i < 64; i++) {
+    size_t i = 0;
+    for (;;) {
         int ca = tolower((unsigned char)a[i]);
         int cb = tolower((unsigned char)b[i]);
         if (ca == '-') {
-            ca = '_';
+            ca = '_'; /* "fuel-efficient" == "fuel_efficient" */
         }
         if (ca != cb) {
             return 0;
@@ -47,8 +47,10 @@ static int same_nocase(const char *a, const char *b)
         if (ca == 0) {
             return 1;
         }
+        if (++i >= 64) {
+            return 0; /* no name is that long */
+        }
     }
-    return 0;
 }
 
 int cormp_profile_parse(const char *s)

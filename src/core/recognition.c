@@ -216,7 +216,7 @@ int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const co
 void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc)
 {
     int i, k, n;
-    double T, v = w->ego.speed_mps, vmax = w->ego.speed_mps;
+    double T, v = w->ego.speed_mps, vmax = v;
     double hx_e = 0.5 * w->ego.length_m;
     int c_lo = -1, c_hi = -1;
 
