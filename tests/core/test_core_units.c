@@ -175,7 +175,7 @@ static void bad_parameters_are_refused_with_the_field_name(void **state)
     const char *bad = NULL;
     (void)state;
     p = P;
-    p.ttc_min_s = NAN;
+    p.ttc_min_s = (double)NAN;
     assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_NOT_FINITE);
     assert_string_equal(bad, "ttc_min_s");
     p = P;
@@ -639,17 +639,17 @@ static void nan_and_inf_inputs_rejected_not_finite_with_fallback(void **state)
 {
     (void)state;
     road(1, 0);
-    w.ego.speed_mps = NAN;
+    w.ego.speed_mps = (double)NAN;
     expect_invalid(CORMP_ERR_NOT_FINITE);
     road(1, 0);
-    add_obj(CORMP_CLASS_CAR, INFINITY, 0.0, 0.0, 0.0);
+    add_obj(CORMP_CLASS_CAR, (double)INFINITY, 0.0, 0.0, 0.0);
     expect_invalid(CORMP_ERR_NOT_FINITE);
     road(1, 0);
-    w.lane[0].c[2] = NAN;
+    w.lane[0].c[2] = (double)NAN;
     expect_invalid(CORMP_ERR_NOT_FINITE);
     road(1, 0);
     w.n_light = 1;
-    w.light[0].stop_line_x_m = -INFINITY;
+    w.light[0].stop_line_x_m = -(double)INFINITY;
     expect_invalid(CORMP_ERR_NOT_FINITE);
 }
 
