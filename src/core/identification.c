@@ -708,17 +708,45 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         path.range = cormp_max(thi - path.tab[0], path.tab[0] - tlo);
     }
     double v_hi = tr->v[0], v_lo = tr->v[0];
+    uint8_t order[CORMP_MAX_OBJECTS];
+    double seps[CORMP_MAX_OBJECTS];
+    int n_rel = 0, oi;
     for (k = 1; k < n; k++) {
         ylo = cormp_min(ylo, tr->y[k]);
         yhi = cormp_max(yhi, tr->y[k]);
         v_hi = cormp_max(v_hi, tr->v[k]);
         v_lo = cormp_min(v_lo, tr->v[k]);
     }
+    for (k = 0; k <= PATH_TAB; k++) { /* meeting points lie on the path beyond the horizon too */
+        ylo = cormp_min(ylo, path.tab[k]);
+        yhi = cormp_max(yhi, path.tab[k]);
+    }
+    /* Objects laterally within reach, nearest first (insertion sort). */
     for (i = 0; i < (int)sc->n_pred; i++) {
         const cormp_pred_t *pr = &sc->pred[i];
         double unc_max = pr->unc0_m + p->growth_mps * T;
         double sep = cormp_max(pr->ymin - pr->hy - (yhi + hy_e), (ylo - hy_e) - (pr->ymax + pr->hy));
+        int j = n_rel - 1;
         if (sep > margin + unc_max) {
+            continue;
+        }
+        while (j >= 0 && seps[j] > sep) {
+            seps[j + 1] = seps[j];
+            order[j + 1] = order[j];
+            j--;
+        }
+        seps[j + 1] = sep;
+        order[j + 1] = (uint8_t)i;
+        n_rel++;
+    }
+    for (oi = 0; oi < n_rel; oi++) {
+        const cormp_pred_t *pr = &sc->pred[order[oi]];
+        double unc_max = pr->unc0_m + p->growth_mps * T;
+        double sep = seps[oi];
+        /* Clear by at least the collision margin all along: it can only
+         * matter through mu_lat >= (sep - unc) / safe_lat; skip it when that
+         * cannot go below the safety found so far. */
+        if (sep >= p->inflate_lat_m + unc_max && (sep - unc_max) / p->safe_lat_m >= safety) {
             continue;
         }
         /* Longitudinal bounds beyond which a sample adds nothing: mu_lon = 1
