@@ -31,6 +31,7 @@ SPEED_MODE_CORMP = 6
 # SUMO checking the gaps.
 LC_MODE_CORMP = 0
 EGO_TYPE = "cormp_ego"
+LC_DURATION_S = 4.0
 
 
 def sumo_home() -> Path:
@@ -115,6 +116,8 @@ def _sumo_cmd(scn: dict, seed: int, extra: list[str] | None = None) -> list[str]
             "--step-length", str(STEP_S), "--seed", str(seed), "--no-step-log", "true",
             "--no-warnings", "true", "--collision.action", "warn", "--collision.check-junctions", "true",
             "--time-to-teleport", "-1", "--ignore-route-errors", "true",
+            # Lane changes take time, as cormp plans them (lc_duration_s 4 s), for every vehicle.
+            "--lanechange.duration", str(LC_DURATION_S),
             ] + (extra or [])
 
 
@@ -502,9 +505,9 @@ def run(kind: str, seed: int, driver: str, planner: cb.Planner | None = None, wo
                 moving = False
                 if cur_tls is not None and cur_tls[1] in "rR" and cur_tls[2] < 30.0:
                     m["stopped_at_red"] += 1
+            # Speed limits of the roads; inside junctions SUMO's lane speeds are curve speeds, not limits.
             lane = traci.vehicle.getLaneID(ego)
-            limit = traci.lane.getMaxSpeed(lane)
-            over = v > limit + 0.3
+            over = (not lane.startswith(":")) and v > traci.lane.getMaxSpeed(lane) + 0.3
             if over and not speeding:
                 m["speeding"] += 1
             m["speeding_steps"] += int(over)
