@@ -233,6 +233,22 @@ static void test_bad_config_and_bad_url_exit_nonzero(void **state)
         char *args[] = {(char *)"cormpd", (char *)"--check-config", g_ini, NULL};
         assert_int_equal(run_cormpd(args, 5000), 0);
         assert_true(log_contains("configuration ok"));
+        assert_true(log_contains("stale_objects_ms = 100"));
+    }
+    {
+        char *args[] = {(char *)"cormpd", (char *)"--version", NULL};
+        assert_int_equal(run_cormpd(args, 5000), 0);
+        assert_true(log_contains("cormpd " CORMP_VERSION_STRING));
+    }
+    {
+        char *args[] = {(char *)"cormpd", (char *)"--help", NULL};
+        assert_int_equal(run_cormpd(args, 5000), 0);
+        assert_true(log_contains("--stale-objects-ms"));
+        assert_true(log_contains("ip route add 224.0.0.0/4 dev lo"));
+    }
+    {
+        char *args[] = {(char *)"cormpd", (char *)"--no-such-flag", NULL};
+        assert_int_equal(run_cormpd(args, 5000), 2);
     }
 }
 
