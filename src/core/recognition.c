@@ -93,12 +93,6 @@ static double class_weight(uint8_t cls)
     }
 }
 
-static double bez(const double c[4], double u)
-{
-    double m = 1.0 - u;
-    return m * m * m * c[0] + 3.0 * m * m * u * c[1] + 3.0 * m * u * u * c[2] + u * u * u * c[3];
-}
-
 /* Predict object o into pr over n samples. */
 static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
                     const cormp_object_t *o, int n, cormp_pred_t *pr)
@@ -151,18 +145,23 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
             pr->ctrl_y[3] = y3;
         }
     }
-    pr->xmin = pr->xmax = o->x_m;
-    pr->ymin = pr->ymax = o->y_m;
-    for (k = 0; k < n; k++) {
-        double u = (double)k / (double)(n - 1);
-        double x = o->x_m + D * u;
-        double y = bez(pr->ctrl_y, u);
-        pr->x[k] = x;
-        pr->y[k] = y;
-        pr->xmin = cormp_min(pr->xmin, x);
-        pr->xmax = cormp_max(pr->xmax, x);
-        pr->ymin = cormp_min(pr->ymin, y);
-        pr->ymax = cormp_max(pr->ymax, y);
+    {
+        /* the Bezier in power form (Horner per sample) */
+        const double *c = pr->ctrl_y;
+        double a0 = c[0], a1 = 3.0 * (c[1] - c[0]), a2 = 3.0 * (c[0] - 2.0 * c[1] + c[2]);
+        double a3 = c[3] - c[0] + 3.0 * (c[1] - c[2]);
+        double inv = 1.0 / (double)(n - 1);
+        pr->ymin = pr->ymax = o->y_m;
+        for (k = 0; k < n; k++) {
+            double u = (double)k * inv;
+            double y = a0 + u * (a1 + u * (a2 + u * a3));
+            pr->x[k] = o->x_m + D * u;
+            pr->y[k] = y;
+            pr->ymin = cormp_min(pr->ymin, y);
+            pr->ymax = cormp_max(pr->ymax, y);
+        }
+        pr->xmin = cormp_min(pr->x[0], pr->x[n - 1]);
+        pr->xmax = cormp_max(pr->x[0], pr->x[n - 1]);
     }
     pr->lane_end = (int8_t)(is_vru(o->cls) ? -1 : cormp_lane_at(w, pr->x[n - 1], pr->y[n - 1]));
     pr->follower = (uint8_t)(o->x_m + pr->hx < -0.5 * w->ego.length_m &&
