@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Deterministic synthetic drives as LCM logs of the cormp types (the project's own scenario generator).
 
-  gen_drives.py highway [-o logs/highway.lcmlog] [--seconds 120] [--rate 5] [--vehicles 60] [--seed 1]
+  gen_drives.py highway [-o logs/highway.lcmlog] [--seconds 80] [--rate 5] [--vehicles 60] [--seed 4]
   gen_drives.py urban   [-o logs/urban.lcmlog]   [--seconds 40]  [--rate 5] [--seed 1]
   gen_drives.py all     (both, into logs/)
 
@@ -15,7 +15,8 @@ urban: a 2-lane street (50 km/h) with an oncoming lane, a traffic light that is 
   the ego stops at the light behind the lead car, then yields to the pedestrian.
 
 Physics runs at 10 Hz; the perception is recorded at --rate Hz (default 5 Hz, which keeps both shipped
-logs under 5 MB: an objects message is 4.9 kB whatever the object count). Every channel of a record
+logs, with the simulators' recorded drives beside them, under 5 MB: an objects message is 4.9 kB
+whatever the object count). Every channel of a record
 step has the same utime; CORMP_ROUTE (valid = 0) is written at 1 Hz. Same arguments, same bytes.
 """
 from __future__ import annotations
@@ -306,7 +307,7 @@ class Highway:
 
 
 
-def gen_highway(out, seconds=120.0, rate=5.0, vehicles=60, seed=1, warmup=60.0, max_objects=64):
+def gen_highway(out, seconds=80.0, rate=5.0, vehicles=60, seed=4, warmup=60.0, max_objects=64):
     sim = Highway(vehicles, seed)
     while sim.t < warmup - 1e-9:
         sim.step()
@@ -443,11 +444,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", choices=["highway", "urban", "all"])
     ap.add_argument("-o", "--out", help="output log (default logs/<what>.lcmlog)")
-    ap.add_argument("--seconds", type=float, help="recorded duration (default highway 120, urban 40)")
+    ap.add_argument("--seconds", type=float, help="recorded duration (default highway 80, urban 40)")
     ap.add_argument("--rate", type=float, default=5.0, help="perception rate, Hz (default 5)")
     ap.add_argument("--vehicles", type=int, default=60, help="highway: vehicles on the ring")
     ap.add_argument("--max-objects", type=int, default=64, help="highway: objects per message, nearest first")
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--seed", type=int, help="random seed (default highway 4, urban 1)")
     a = ap.parse_args(argv)
     if a.rate <= 0 or a.rate > 10:
         ap.error("--rate must be in (0, 10] Hz (physics runs at 10 Hz)")
@@ -456,12 +457,13 @@ def main(argv=None):
     logs = cl.REPO / "logs"
     if a.what in ("highway", "all"):
         out = a.out if a.out and a.what == "highway" else str(logs / "highway.lcmlog")
-        r = gen_highway(out, a.seconds or 120.0, a.rate, a.vehicles, a.seed, max_objects=a.max_objects)
+        r = gen_highway(out, a.seconds or 80.0, a.rate, a.vehicles, 4 if a.seed is None else a.seed,
+                        max_objects=a.max_objects)
         print(f"{out}: {r['events']} events, {Path(out).stat().st_size} bytes, ego lane changes "
               f"left {r['lane_changes_left']} right {r['lane_changes_right']}")
     if a.what in ("urban", "all"):
         out = a.out if a.out and a.what == "urban" else str(logs / "urban.lcmlog")
-        r = gen_urban(out, a.seconds or 40.0, a.rate, a.seed)
+        r = gen_urban(out, a.seconds or 40.0, a.rate, 1 if a.seed is None else a.seed)
         print(f"{out}: {r['events']} events, {Path(out).stat().st_size} bytes")
     return 0
 

@@ -23,9 +23,9 @@ def test_highway_replay_sees_the_generated_lane_changes_and_plots(replay, tmp_pa
     out = tmp_path / "highway"
     subprocess.run([str(replay), "--quiet", "--out", str(out), str(cl.REPO / "logs" / "highway.lcmlog")], check=True)
     summ = json.loads((out / "summary.json").read_text())
-    assert summ["driver"]["lane_changes_left"] == 2 and summ["driver"]["lane_changes_right"] == 2
+    assert summ["driver"]["lane_changes_left"] == 2 and summ["driver"]["lane_changes_right"] == 3
     assert summ["events"]["rejected"] == 0 and summ["events"]["read"] == summ["events"]["used"]
-    assert summ["cycles"] == 1199
+    assert summ["cycles"] == 799
     assert plot_replay.main([str(out)]) == 0
     assert all((out / f"{n}.png").stat().st_size > 10_000 for n in ("lateral", "resources", "profit", "speed"))
 

@@ -20,14 +20,15 @@ def test_same_bytes_twice(tmp_path):
 
 
 def test_shipped_logs_are_what_the_generator_makes(tmp_path):
-    """logs/*.lcmlog are the generator's default output, byte for byte, and fit in 5 MB."""
+    """logs/highway and urban are the generator's default output, byte for byte, and every drive
+    shipped in logs/ (these and the simulators' recordings) fits in 5 MB together."""
     h, u = tmp_path / "highway.lcmlog", tmp_path / "urban.lcmlog"
     gen_drives.gen_highway(str(h))
     gen_drives.gen_urban(str(u))
     logs = cl.REPO / "logs"
     assert sha(h) == sha(logs / "highway.lcmlog")
     assert sha(u) == sha(logs / "urban.lcmlog")
-    assert (logs / "highway.lcmlog").stat().st_size + (logs / "urban.lcmlog").stat().st_size <= 5_000_000
+    assert sum(p.stat().st_size for p in logs.glob("*.lcmlog")) <= 5_000_000
 
 
 def test_highway_driver_changes_lanes_both_ways():
