@@ -596,6 +596,23 @@ static void keep_right_a_priori_lane_is_the_rightmost_free_lane_or_the_route(voi
     assert_int_equal(out.ap_lane_rel, 0);
 }
 
+static void route_needing_the_left_lane_soon_pulls_twice_as_hard_and_cormp_changes_left(void **state)
+{
+    (void)state;
+    road(2, 0);
+    w.route.valid = 1;
+    w.route.ap_lane_rel = 1;
+    w.route.dist_to_required_m = 5000.0; /* far: normal pull */
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(out.eval[CORMP_M_KLS].mu[CORMP_R_APRIORI], 0.5, 1e-9);
+    w.route.dist_to_required_m = 150.0;  /* within ap_urgent_m: doubled */
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(out.eval[CORMP_M_KLS].mu[CORMP_R_APRIORI], 0.0, 1e-9);
+    NEAR(out.eval[CORMP_M_CLL].mu[CORMP_R_APRIORI], 1.0, 1e-9);
+    assert_int_equal(out.maneuver, CORMP_M_CLL);
+    assert_int_equal(out.ap_lane_rel, 1);
+}
+
 static void explanation_names_the_decision_the_runner_up_and_the_rejections(void **state)
 {
     char buf[512];
@@ -836,6 +853,7 @@ int main(void)
         T(objects_below_min_exist_prob_are_ignored),
         T(far_lane_and_far_away_objects_are_not_interacting),
         T(keep_right_a_priori_lane_is_the_rightmost_free_lane_or_the_route),
+        T(route_needing_the_left_lane_soon_pulls_twice_as_hard_and_cormp_changes_left),
         T(explanation_names_the_decision_the_runner_up_and_the_rejections),
         T(nan_and_inf_inputs_rejected_not_finite_with_fallback),
         T(negative_sizes_and_out_of_range_values_rejected_range_with_fallback),
