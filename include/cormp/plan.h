@@ -70,7 +70,8 @@ typedef struct {
     double mu[CORMP_N_RESOURCES]; /* [0, 1]; 0 when infeasible */
     uint8_t state[CORMP_N_RESOURCES]; /* cormp_state_t */
     double value;                 /* V = sum w*mu; 0 when infeasible */
-    double ttc_min_s;             /* smallest TTC over the horizon (1e3 if none) */
+    double ttc_min_s;             /* smallest TTC over the horizon (1e3 if none); for a maneuver
+                                     rejected COLLISION, over the objects checked up to the overlap */
     double min_gap_m;             /* smallest longitudinal gap to a same-lane object (1e3 if none) */
     double target_speed_mps;      /* speed at the end of the horizon */
     double accel_mps2;            /* commanded longitudinal acceleration (first segment) */

@@ -739,7 +739,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         order[j + 1] = (uint8_t)i;
         n_rel++;
     }
-    for (oi = 0; oi < n_rel; oi++) {
+    for (oi = 0; oi < n_rel && !collide; oi++) {
         const cormp_pred_t *pr = &sc->pred[order[oi]];
         double unc_max = pr->unc0_m + p->growth_mps * T;
         double sep = seps[oi];
@@ -781,7 +781,8 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             if (!pr->follower && latc < p->inflate_lat_m + unc) {
                 double closing = dx > 0.0 ? tr->v[k] - pr->vx : pr->vx - tr->v[k];
                 if (lonc < p->inflate_lon_m + unc) {
-                    collide = 1;
+                    collide = 1; /* rejected: the remaining objects cannot change that */
+                    break;
                 }
                 /* TTC where the paths meet: for an object ahead, the lateral
                  * overlap is taken where the ego's path reaches it (a lane
@@ -829,12 +830,24 @@ static int target_of(const cormp_scene_t *sc, const cormp_world_t *w, int m)
     return sc->ego_lane;
 }
 
+/* Two keep-lane maneuvers with the same trajectory (KLA and KLS cruising at
+ * the limit, or both capped by the same lead) pass the same rules with the
+ * same results: the earlier one's are reused. */
+static int same_trajectory(const cormp_traj_t *a, const cormp_traj_t *b, int n)
+{
+    size_t bytes = (size_t)n * sizeof(double);
+    return a->target_lane == b->target_lane && a->dyn_fail == b->dyn_fail && a->lc_dist_m == b->lc_dist_m &&
+           memcmp(a->s, b->s, bytes) == 0 && memcmp(a->v, b->v, bytes) == 0 && memcmp(a->a, b->a, bytes) == 0 &&
+           memcmp(a->y, b->y, bytes) == 0;
+}
+
 void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
-                    const cormp_lat_ctx_t *lat, cormp_eval_t *ev)
+                    const cormp_lat_ctx_t *lat, cormp_eval_t evals[CORMP_N_MANEUVERS])
 {
     int target = target_of(sc, w, m);
     int rej = CORMP_REJ_NONE, n = (int)sc->n_samples;
     cormp_traj_t *tr = &sc->traj[m];
+    cormp_eval_t *ev = &evals[m];
 
     memset(ev, 0, sizeof *ev);
     ev->ttc_min_s = CORMP_FAR;
@@ -871,6 +884,19 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
         ev->ctrl_y_m[1] = tr->y[0] + (cormp_lane_dy(pa.l0, 0.0) + pa.m0) * D / 3.0;
         ev->ctrl_y_m[2] = y3 - cormp_lane_dy(pa.lt, D) * D / 3.0;
         ev->ctrl_y_m[3] = y3;
+    }
+    if (!is_lateral(m)) {
+        int q;
+        for (q = CORMP_M_KLA; q < m; q++) { /* identified earlier in this cycle */
+            if (same_trajectory(&sc->traj[q], tr, n)) {
+                ev->reject = evals[q].reject;
+                ev->feasible = evals[q].feasible;
+                ev->ttc_min_s = evals[q].ttc_min_s;
+                ev->min_gap_m = evals[q].min_gap_m;
+                tr->mu_safety = sc->traj[q].mu_safety;
+                return;
+            }
+        }
     }
     rej = rule_lane(w, sc, m, target, tr);
     if (rej == CORMP_REJ_NONE && is_lateral(m)) {

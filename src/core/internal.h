@@ -65,8 +65,9 @@ typedef struct {
                                  or what is left of a committed change (at least lc_duration_s / 3) */
 } cormp_lat_ctx_t;
 
+/* Identify maneuver m into evals[m] (evals[0..m-1] are this cycle's earlier results). */
 void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
-                    const cormp_lat_ctx_t *lat, cormp_eval_t *ev);
+                    const cormp_lat_ctx_t *lat, cormp_eval_t evals[CORMP_N_MANEUVERS]);
 /* Build the longitudinal profile and the path of maneuver m into sc->traj[m].
  * Returns 0, or a cormp_reject_t found while building (NO_LANE, DYNAMICS). */
 int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,

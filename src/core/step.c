@@ -223,7 +223,7 @@ cormp_status_t cormp_step(cormp_ctx_t *ctx, const cormp_world_t *world, int64_t 
     out->ap_lane_rel = world->lane[ctx->scene.ap_lane].rel_index;
     lateral_update(ctx, world, now_us, &lat);
     for (m = 0; m < CORMP_N_MANEUVERS; m++) {
-        cormp_identify(&ctx->params, world, &ctx->scene, m, &lat, &out->eval[m]);
+        cormp_identify(&ctx->params, world, &ctx->scene, m, &lat, out->eval);
         cormp_evaluate(&ctx->params, world, &ctx->scene, m, ctx->weights, &out->eval[m]);
     }
     out->status = CORMP_OK;
