@@ -4,7 +4,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
-apt_pkgs=(cmake gcc make pkg-config liblcm-dev liblcm-bin libcmocka-dev libinih-dev
+apt_pkgs=(cmake gcc make pkg-config liblcm-dev liblcm-bin libglib2.0-dev libcmocka-dev libinih-dev
           iproute2 python3 python3-venv valgrind)
 # Extra packages for the analysis gates (clang, analysers, coverage) when asked.
 if [ "${CORMP_SETUP_GATES:-0}" = 1 ]; then
