@@ -260,12 +260,14 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
     int k, lateral = is_lateral(pf->m);
     for (k = 0; k < n; k++) {
         double at, a, gap = 0.0, vl = 0.0;
+        int lead;
         tr->s[k] = s;
         tr->v[k] = v;
         if (k == n - 1) {
             tr->a[k] = a_prev;
             break;
         }
+        lead = lead_at(p, w, sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
         switch (pf->m) {
         case CORMP_M_KLA:
             at = cormp_max(cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v)), -p->decel_mps2);
@@ -275,7 +277,7 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
             break;
         case CORMP_M_KLD:
             if (pf->kld_follow) {
-                if (v > pf->kld_vl && lead_at(p, w, sc, tr, path, 0, idx, nc, k, s, &gap, &vl)) {
+                if (v > pf->kld_vl && lead) {
                     double dd = gap - (p->time_gap_s * v + p->standstill_gap_m);
                     double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -p->a_min_mps2;
                     at = -cormp_clamp(b, p->decel_mps2, -p->a_min_mps2);
@@ -295,7 +297,7 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
             at = cormp_max(at, -p->decel_mps2);
             break;
         }
-        if (lead_at(p, w, sc, tr, path, lateral, idx, nc, k, s, &gap, &vl)) {
+        if (lead) {
             at = cormp_min(at, follow_accel(p, v, gap, vl));
         }
         at = cormp_clamp(at, p->a_min_mps2, p->a_max_mps2);
