@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memcheck gate: valgrind (--error-exitcode=1 --leak-check=full, definite,
+# Memcheck gate: valgrind (--leak-check=full, exit 97 on an error; definite,
 # indirect and possible leaks are errors) over
 #  - the daemon and replay tests of the ctest suite (and the config and event
 #    log reader harnesses on their seeds), each test's own command under
