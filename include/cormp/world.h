@@ -157,7 +157,8 @@ typedef struct {
  * A light whose lane_id names no lane is accepted and ignored.
  */
 
-/* Clear a snapshot to a valid empty state (no objects, no lanes). */
+/* Clear a snapshot to all zeros: no objects, no lanes. Not plannable as is:
+ * add at least the ego lane (rel_index 0) and the ego's size. */
 void cormp_world_clear(cormp_world_t *w);
 
 #endif /* CORMP_WORLD_H */
