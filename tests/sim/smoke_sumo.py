@@ -9,10 +9,10 @@ import sim_sumo as ss  # noqa: E402
 
 c = Checks()
 planner = cb.Planner(profile="regular", rate_hz=1.0 / ss.STEP_S)
-m = ss.run("urban", 3, "cormp", planner, max_ego_s=90.0)
-print("urban seed 3:", {k: v for k, v in m.items() if k != "decisions"}, m["decisions"])
-# The first signal is about 85 m from the ego's start: past 150 m it stopped, waited and went on green.
-c.check(m["dist_m"] > 150.0, f"the ego drove on after the light ({m['dist_m']:.0f} m)")
+m = ss.run("urban", 0, "cormp", planner, max_ego_s=240.0)
+print("urban seed 0:", {k: v for k, v in m.items() if k != "decisions"}, m["decisions"])
+c.check(m["arrived"] == 1 and m["dist_m"] > 150.0,
+        f"the ego reached the end of its route ({m['dist_m']:.0f} m, turning at junctions)")
 c.check(m["stopped_at_red"] >= 1, "the ego stopped at a red light")
 c.check(m["collision"] == 0, "no collision")
 c.check(m["red_light"] == 0, "no red-light violation")

@@ -196,8 +196,6 @@ class SumoScene:
             # On a normal edge the polynomial is the lane's own (straight-line) shape; the
             # continuation through the junction only decides whether the lane goes on.
             pts = pts[:own]
-        else:
-            pts = _until_turn(pts, 35.0)
         xy = [self.to_ego(pose, px, py) for (px, py) in pts]
         # Densify polyline segments so a cubic fit sees the shape, not just its corners.
         dense = []
@@ -254,11 +252,14 @@ class SumoScene:
             heading = ((pose[2] - lane_h + math.pi) % (2 * math.pi)) - math.pi
         else:
             # Inside a junction: the internal lane is the ego lane.
-            pts, x_end, _ = self._lane_points(pose, lane, rest)
-            ahead = [p for p in pts if -40.0 <= p[0] <= VIEW_M] or [(0.0, 0.0), (1.0, 0.0)]
-            lanes.append(cb.Lane(id=self.lane_id(lane), rel=0,
-                                 c=cb.fit_cubic([p[0] for p in ahead], [p[1] for p in ahead]),
-                                 x_start=-40.0, x_end=max(5.0, min(VIEW_M, x_end)),
+            pts, _, _ = self._lane_points(pose, lane, rest)
+            win = _local_window(pts, 50.0)
+            xs = [p[0] for p in win]
+            span = max(xs) - min(xs)
+            c = cb.fit_cubic(xs, [p[1] for p in win]) if span >= 30.0 else \
+                tuple(list(cb.fit_cubic(xs, [p[1] for p in win])[:2]) + [0.0, 0.0])
+            lanes.append(cb.Lane(id=self.lane_id(lane), rel=0, c=c,
+                                 x_start=max(-40.0, min(xs)), x_end=min(VIEW_M, max(xs) + 30.0),
                                  width=t.lane.getWidth(lane), mark_left=cb.MARK_NONE,
                                  mark_right=cb.MARK_NONE, speed_limit=t.lane.getMaxSpeed(lane)))
         objs = self._objects(pose)
@@ -372,6 +373,30 @@ class SumoScene:
             out.append((xn, xf, yr, yl))
         out.sort(key=lambda q: q[0])
         return out[:cb.MAX_CROSSWALKS]
+
+
+def _local_window(pts, max_deg: float):
+    """Ego-frame centre-line samples around the ego (nearest sample outward) while the line runs
+    within max_deg of the ego's x axis and x keeps increasing forward: the part of a turning
+    lane that a polynomial y(x) can describe."""
+    if len(pts) < 2:
+        return [(0.0, 0.0), (1.0, 0.0)]
+    k0 = min(range(len(pts)), key=lambda k: pts[k][0] ** 2 + pts[k][1] ** 2)
+    lim = math.tan(math.radians(max_deg))
+    out = [pts[k0]]
+    for a, b in zip(pts[k0:], pts[k0 + 1:]):
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        if dx <= 1e-3 or abs(dy) > lim * dx or b[0] > VIEW_M:
+            break
+        out.append(b)
+    for b, a in zip(reversed(pts[:k0]), reversed(pts[1:k0 + 1])):
+        dx, dy = a[0] - b[0], a[1] - b[1]
+        if dx <= 1e-3 or abs(dy) > lim * dx or b[0] < -40.0:
+            break
+        out.insert(0, b)
+    if len(out) < 2:
+        out = [(0.0, pts[k0][1]), (1.0, pts[k0][1])]
+    return out
 
 
 def _until_turn(pts, max_deg: float):
