@@ -27,8 +27,11 @@ export -f run; export build
 in_netns bash -c 'run -LE sim "$@"' _ "$@"
 rc=$?
 if [ $# -eq 0 ] && [ -n "$(ctest --test-dir "$build" -N -L sim 2>/dev/null | grep 'Test *#')" ]; then
+  # libstdc++ too: ASan's __cxa_throw interceptor must find the real one when
+  # the Python extensions (numpy, SUMO) throw C++ exceptions.
   libasan=$(${CC:-gcc} -print-file-name=libasan.so)
-  LD_PRELOAD="$libasan" ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" \
+  libstdcxx=$(${CC:-gcc} -print-file-name=libstdc++.so)
+  LD_PRELOAD="$libasan $libstdcxx" ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" \
     ctest --test-dir "$build" --output-on-failure -j 2 -L sim || rc=1
 fi
 [ $rc -eq 0 ] && echo "sanitize: whole suite clean under ASan+UBSan" || echo "sanitize: FAILED" >&2
