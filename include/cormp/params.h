@@ -122,6 +122,15 @@ typedef struct {
     double lc_dwell_s;           /* s, default 2 (highway-env 1 s decision delay; Apollo 3 s freeze): no other
                                     lateral decision within this time after a change completes or aborts
                                     (rule DWELL). */
+    double lc_timeout_factor;    /* -, [1, 10], default 1.5: a committed lane change (or its abort) expires
+                                    when the ego has made no lateral progress toward the lane it is driving to
+                                    (its centre 0.25 m nearer than at the last progress) for
+                                    lc_timeout_factor * lc_duration_s (9 s by default): lat_mode goes back
+                                    to KEEP and the dwell starts, so the next decision is a fresh one. This
+                                    is what a controller that refuses the change, or a recorded drive
+                                    replayed open loop, gets instead of a change held for ever. 1.5: a
+                                    change that is not under way half a duration after it should have
+                                    ended is not being driven. */
     double amber_decel_mps2;     /* m/s^2, default 3.0: on amber, crossing the line is rejected (AMBER_LIGHT)
                                     when stopping before it needs at most this (v^2 / 2d). */
     double speed_tol_mps;        /* m/s, default 0: allowed overshoot of the speed limit (rule SPEED_LIMIT). */

@@ -33,7 +33,9 @@ typedef enum {
     CORMP_REJ_CROSSWALK = 12,  /* would enter a crosswalk with a pedestrian on or about to enter it */
     CORMP_REJ_COLLISION = 13,  /* inflated footprints overlap a predicted object */
     CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s */
-    CORMP_REJ_COUNT = 15
+    CORMP_REJ_NUMERIC = 15,    /* V, a mu, the trajectory or a control point is not finite (a second
+                                  line of defence behind validation: a NaN is never chosen) */
+    CORMP_REJ_COUNT = 16
 } cormp_reject_t;
 
 /* Resource state from its mu (thresholds in params). */
@@ -175,6 +177,10 @@ typedef struct {
     int64_t last_lateral_us;      /* time of the last lateral decision (start or end of a change) */
     uint8_t has_lateral;
     uint8_t lc_crossed;           /* the ego is in the committed target lane */
+    double lc_best_dist_m;        /* nearest lateral distance to the lane driven to (target, or origin
+                                     when aborting) seen since the change or abort started */
+    int64_t lc_progress_us;       /* last time that distance shrank by CORMP_LC_PROGRESS_M */
+    uint32_t n_lc_expired;        /* commitments that expired without lateral progress (diagnostics) */
     uint8_t pending_params;       /* set_params waiting for the next cycle */
     cormp_params_t next_params;   /* applied at the start of the next step */
     cormp_scene_t scene;          /* scratch of the last cycle (private) */

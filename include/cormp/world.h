@@ -26,6 +26,16 @@
 #define CORMP_MAX_LIGHTS 8
 #define CORMP_MAX_CROSSWALKS 4
 
+/* Physical bounds of a lane (cormp_world_validate, CORMP_ERR_RANGE). */
+#define CORMP_LANE_WIDTH_MIN_M 1.0
+#define CORMP_LANE_WIDTH_MAX_M 10.0
+#define CORMP_SPEED_LIMIT_MIN_MPS 1.0
+#define CORMP_SPEED_LIMIT_MAX_MPS 100.0
+#define CORMP_LANE_C0_MAX 1e3   /* m */
+#define CORMP_LANE_C1_MAX 1.0   /* -, slope of the centre line */
+#define CORMP_LANE_C2_MAX 0.05  /* 1/m */
+#define CORMP_LANE_C3_MAX 0.01  /* 1/m^2 */
+
 /* Class of a perceived object. */
 typedef enum {
     CORMP_CLASS_UNKNOWN = 0,
@@ -97,10 +107,10 @@ typedef struct {
      * valid for x in [x_start_m, x_end_m]; the lane ends at x_end_m. */
     double c[4];
     double x_start_m, x_end_m;
-    double width_m;         /* > 0 */
+    double width_m;         /* [1, 10] m */
     uint8_t mark_left;      /* cormp_marking_t */
     uint8_t mark_right;     /* cormp_marking_t */
-    double speed_limit_mps; /* > 0 */
+    double speed_limit_mps; /* [1, 100] m/s */
     uint8_t type;           /* cormp_lane_type_t */
     uint8_t restricted;     /* 1: the ego may not enter (HOV, closed, ...) */
 } cormp_lane_t;
@@ -147,8 +157,10 @@ typedef struct {
  *                        |heading| <= 3.2 rad, |accel| <= 50 m/s^2, |lat_offset| <= 20 m;
  *                        object: 0 < length <= 50 m, 0 < width <= 10 m, exist_prob in [0, 1],
  *                        0 <= pos_std <= 50 m, |x|, |y| <= 1e4 m, |vx|, |vy| <= 150 m/s;
- *                        lane: 0 < width <= 10 m, 0 < speed_limit <= 100 m/s, x_start < x_end,
- *                        |x_start|, |x_end| <= 1e4 m, |c[0]| <= 1e3 m, |rel_index| <= CORMP_MAX_LANES;
+ *                        lane: 1 <= width <= 10 m, 1 <= speed_limit <= 100 m/s, x_start < x_end,
+ *                        |x_start|, |x_end| <= 1e4 m, |c[0]| <= 1e3 m, |c[1]| <= 1 (45 deg),
+ *                        |c[2]| <= 0.05 1/m (curvature radius >= 10 m), |c[3]| <= 0.01 1/m^2,
+ *                        |rel_index| <= CORMP_MAX_LANES (the CORMP_LANE_* bounds below);
  *                        light: |stop_line_x| <= 1e4 m; crosswalk: x_near < x_far, y_right < y_left,
  *                        all within 1e4 m; route (when valid): dist_to_required >= 0,
  *                        |ap_lane_rel| <= CORMP_MAX_LANES

@@ -14,6 +14,9 @@
  *     aborts to the origin lane (the best feasible keep-lane maneuver, lat_mode
  *     ABORTING) and, when nothing is feasible, falls back. The dwell timer
  *     (lc_dwell_s) starts when a change completes or aborts;
+ *   - a commitment (change or abort) expires, back to KEEP with the dwell
+ *     started, when the ego makes no lateral progress toward the lane it is
+ *     driven to for lc_timeout_factor * lc_duration_s (step.c);
  *   - the emergency fallback when nothing is feasible: STOP with a_min braking,
  *     fallback = CORMP_FB_NONE_FEASIBLE.
  */
@@ -23,6 +26,23 @@
 
 const uint8_t cormp_tie_order[CORMP_N_MANEUVERS] = {CORMP_M_KLS, CORMP_M_KLA, CORMP_M_KLD,
                                                     CORMP_M_CLR, CORMP_M_CLL, CORMP_M_STOP};
+
+static double lane_dist(const cormp_world_t *w, int32_t lane_id)
+{
+    int i;
+    for (i = 0; i < (int)w->n_lane; i++) {
+        if (w->lane[i].id == lane_id) {
+            return cormp_abs(cormp_lane_y(&w->lane[i], 0.0)); /* the ego is at y = 0 */
+        }
+    }
+    return 1e30;
+}
+
+void cormp_lat_watch_start(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, int32_t lane_id)
+{
+    ctx->lc_best_dist_m = lane_dist(w, lane_id);
+    ctx->lc_progress_us = now_us;
+}
 
 static int is_lateral(int m)
 {
@@ -70,6 +90,7 @@ void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, corm
                 ctx->lat_mode = CORMP_LAT_ABORTING; /* back to the origin lane */
                 ctx->last_lateral_us = now_us;
                 ctx->has_lateral = 1;
+                cormp_lat_watch_start(ctx, w, now_us, ctx->lc_origin_lane_id);
             }
         }
     } else if (ctx->lat_mode != CORMP_LAT_KEEP) {
@@ -89,6 +110,7 @@ void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, corm
             ctx->lc_origin_lane_id = w->lane[sc->ego_lane].id;
             ctx->lc_start_us = now_us;
             ctx->lc_crossed = 0;
+            cormp_lat_watch_start(ctx, w, now_us, ctx->lc_target_lane_id);
         }
     }
 
@@ -97,6 +119,7 @@ void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, corm
             ctx->lat_mode = CORMP_LAT_ABORTING;
             ctx->last_lateral_us = now_us;
             ctx->has_lateral = 1;
+            cormp_lat_watch_start(ctx, w, now_us, ctx->lc_origin_lane_id);
         }
         cormp_fill_fallback(ctx, CORMP_FB_NONE_FEASIBLE, CORMP_OK, out);
         out->target_lane_id = w->lane[sc->ego_lane].id;

@@ -19,6 +19,7 @@
 #define CORMP_CENTRE_TOL_M 0.5     /* a lane change is complete within this of the centre */
 #define CORMP_STOP_ITER 8          /* bounded iterations of the stop deceleration */
 #define CORMP_FAR 1e3              /* "none" for ttc_min_s and min_gap_m */
+#define CORMP_LC_PROGRESS_M 0.25   /* lateral progress that renews a lane change commitment */
 
 static inline double cormp_clamp(double x, double lo, double hi)
 {
@@ -92,11 +93,15 @@ void cormp_evaluate(const cormp_params_t *p, const cormp_world_t *w, const cormp
 /* Preference order for ties: index 0 preferred. */
 extern const uint8_t cormp_tie_order[CORMP_N_MANEUVERS];
 void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, cormp_output_t *out);
+/* Start the progress watch of a lane change or abort toward lane lane_id. */
+void cormp_lat_watch_start(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, int32_t lane_id);
 
 /* ---- validation (validate.c) ---- */
 cormp_status_t cormp_world_check(const cormp_world_t *w);
 
 /* ---- step.c ---- */
 void cormp_fill_fallback(const cormp_ctx_t *ctx, uint8_t reason, int32_t status, cormp_output_t *out);
+/* A maneuver with a number that is not finite becomes infeasible (REJ_NUMERIC), its figures zeroed. */
+void cormp_guard_numeric(const cormp_scene_t *sc, int m, cormp_eval_t *e);
 
 #endif /* CORMP_CORE_INTERNAL_H */

@@ -74,7 +74,8 @@ const char *cormp_reject_str(int r)
 {
     static const char *const t[] = {"none",      "input",       "no_lane",   "lane_type", "restricted",
                                     "solid_line", "dwell",      "committed", "speed_limit", "dynamics",
-                                    "red_light", "amber_light", "crosswalk", "collision", "ttc"};
+                                    "red_light", "amber_light", "crosswalk", "collision", "ttc",
+                                    "numeric"};
     return pick(t, CORMP_REJ_COUNT, r);
 }
 
@@ -101,8 +102,13 @@ const char *cormp_status_str(cormp_status_t st)
     static const char *const t[] = {"ok",       "null",       "not_finite", "range",    "capacity",
                                     "enum",     "time",       "stale",      "missing",  "config",
                                     "decode",   "sequence",   "io",         "no_ego_lane", "duplicate"};
-    int i = -(int)st;
-    return pick(t, (int)(sizeof t / sizeof t[0]), i);
+    int n = (int)(sizeof t / sizeof t[0]);
+    int v = (int)st;
+    /* range-check before negating: -INT32_MIN is not an int */
+    if (v > 0 || v <= -n) {
+        return "unknown";
+    }
+    return pick(t, n, -v);
 }
 
 /* Append with snprintf semantics, keeping track of the position. */

@@ -51,6 +51,7 @@ void cormp_params_default(cormp_params_t *p)
     p->jerk_max_mps3 = 2.0;
     p->lc_duration_s = 6.0;
     p->lc_dwell_s = 2.0;
+    p->lc_timeout_factor = 1.5;
     p->amber_decel_mps2 = 3.0;
     p->speed_tol_mps = 0.0;
     p->mass_kg = 1800.0;
@@ -107,6 +108,7 @@ static const range_t ranges[] = {
     F(jerk_max_mps3, 0.0, 50.0, 1),
     F(lc_duration_s, 3.0, 6.0, 0),
     F(lc_dwell_s, 0.0, 60.0, 0),
+    F(lc_timeout_factor, 1.0, 10.0, 0),
     F(amber_decel_mps2, 0.0, 15.0, 0),
     F(speed_tol_mps, 0.0, 5.0, 0),
     F(mass_kg, 0.0, 1e5, 1),

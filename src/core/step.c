@@ -142,6 +142,29 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
     double off = -cormp_lane_y(&w->lane[sc->ego_lane], 0.0); /* ego minus its lane centre */
     int i, rel = 99;
     lat->committed = -1;
+    if (ctx->lat_mode != CORMP_LAT_KEEP) {
+        /* Commitment timeout: no lateral progress toward the lane driven to
+         * (the target, or the origin when aborting) for lc_timeout_factor *
+         * lc_duration_s: the ego is not following; the commitment expires. */
+        int32_t goal = ctx->lat_mode == CORMP_LAT_CHANGING ? ctx->lc_target_lane_id : ctx->lc_origin_lane_id;
+        double dist = 1e30;
+        for (i = 0; i < (int)w->n_lane; i++) {
+            if (w->lane[i].id == goal) {
+                dist = fabs(cormp_lane_y(&w->lane[i], 0.0));
+            }
+        }
+        if (dist < ctx->lc_best_dist_m - CORMP_LC_PROGRESS_M) {
+            ctx->lc_best_dist_m = dist;
+            ctx->lc_progress_us = now_us;
+        } else if ((double)(now_us - ctx->lc_progress_us) >
+                   ctx->params.lc_timeout_factor * ctx->params.lc_duration_s * 1e6) {
+            ctx->lat_mode = CORMP_LAT_KEEP;
+            ctx->lc_crossed = 0;
+            ctx->last_lateral_us = now_us;
+            ctx->has_lateral = 1;
+            ctx->n_lc_expired++;
+        }
+    }
     if (ctx->lat_mode == CORMP_LAT_CHANGING) {
         for (i = 0; i < (int)w->n_lane; i++) {
             if (w->lane[i].id == ctx->lc_target_lane_id) {
@@ -166,6 +189,7 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
             ctx->lat_mode = CORMP_LAT_ABORTING;
             ctx->last_lateral_us = now_us;
             ctx->has_lateral = 1;
+            cormp_lat_watch_start(ctx, w, now_us, ctx->lc_origin_lane_id);
             lat->committed = CORMP_M_KLS;
         }
     } else if (ctx->lat_mode == CORMP_LAT_ABORTING) {
@@ -184,6 +208,52 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
     }
     lat->dwell_active = (uint8_t)(ctx->has_lateral &&
                                   (double)(now_us - ctx->last_lateral_us) < ctx->params.lc_dwell_s * 1e6);
+}
+
+/* Second line of defence behind validation: a maneuver with any number that
+ * is not finite (V, a mu, a sample of its trajectory, a control point, its
+ * figures) is infeasible, rejected NUMERIC, and everything published about
+ * it is zeroed, so that no NaN or Inf is ever chosen or leaves the core. */
+static int all_finite(const double *x, int n)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+void cormp_guard_numeric(const cormp_scene_t *sc, int m, cormp_eval_t *e)
+{
+    const cormp_traj_t *tr = &sc->traj[m];
+    int n = (int)sc->n_samples;
+    double fig[6];
+    fig[0] = e->value;
+    fig[1] = e->ttc_min_s;
+    fig[2] = e->min_gap_m;
+    fig[3] = e->target_speed_mps;
+    fig[4] = e->accel_mps2;
+    fig[5] = e->end_s_m;
+    if (all_finite(fig, 6) && all_finite(e->mu, CORMP_N_RESOURCES) && all_finite(e->ctrl_x_m, CORMP_BEZIER_POINTS) &&
+        all_finite(e->ctrl_y_m, CORMP_BEZIER_POINTS) &&
+        (e->reject == CORMP_REJ_NO_LANE ||
+         (all_finite(tr->s, n) && all_finite(tr->v, n) && all_finite(tr->a, n) && all_finite(tr->y, n)))) {
+        return;
+    }
+    memset(e->mu, 0, sizeof e->mu);
+    memset(e->state, CORMP_S_LOSS, sizeof e->state);
+    memset(e->ctrl_x_m, 0, sizeof e->ctrl_x_m);
+    memset(e->ctrl_y_m, 0, sizeof e->ctrl_y_m);
+    e->feasible = 0;
+    e->reject = CORMP_REJ_NUMERIC;
+    e->value = 0.0;
+    e->ttc_min_s = CORMP_FAR;
+    e->min_gap_m = CORMP_FAR;
+    e->target_speed_mps = 0.0;
+    e->accel_mps2 = 0.0;
+    e->end_s_m = 0.0;
 }
 
 cormp_status_t cormp_step(cormp_ctx_t *ctx, const cormp_world_t *world, int64_t now_us, cormp_output_t *out)
@@ -225,6 +295,7 @@ cormp_status_t cormp_step(cormp_ctx_t *ctx, const cormp_world_t *world, int64_t 
     for (m = 0; m < CORMP_N_MANEUVERS; m++) {
         cormp_identify(&ctx->params, world, &ctx->scene, m, &lat, out->eval);
         cormp_evaluate(&ctx->params, world, &ctx->scene, m, ctx->weights, &out->eval[m]);
+        cormp_guard_numeric(&ctx->scene, m, &out->eval[m]);
     }
     out->status = CORMP_OK;
     cormp_decide(ctx, world, now_us, out);

@@ -75,9 +75,15 @@ static cormp_status_t check_lane(const cormp_lane_t *l)
         l->restricted > 1) {
         return CORMP_ERR_ENUM;
     }
-    if (l->width_m <= 0.0 || l->width_m > 10.0 || l->speed_limit_mps <= 0.0 || l->speed_limit_mps > 100.0 ||
+    /* physical bounds: a lane narrower than 1 m or a limit under 1 m/s is no
+     * lane; a centre line steeper than 45 deg, a curvature tighter than 1/10 m
+     * or a cubic term above 0.01 is not a road seen from the ego, and such
+     * values overflow the polynomials over the horizon (NaN, Inf) */
+    if (l->width_m < CORMP_LANE_WIDTH_MIN_M || l->width_m > CORMP_LANE_WIDTH_MAX_M ||
+        l->speed_limit_mps < CORMP_SPEED_LIMIT_MIN_MPS || l->speed_limit_mps > CORMP_SPEED_LIMIT_MAX_MPS ||
         !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > 1e4 || fabs(l->x_end_m) > 1e4 ||
-        fabs(l->c[0]) > 1e3) {
+        fabs(l->c[0]) > CORMP_LANE_C0_MAX || fabs(l->c[1]) > CORMP_LANE_C1_MAX || fabs(l->c[2]) > CORMP_LANE_C2_MAX ||
+        fabs(l->c[3]) > CORMP_LANE_C3_MAX) {
         return CORMP_ERR_RANGE;
     }
     return CORMP_OK;

@@ -400,6 +400,81 @@ static void lane_change_in_progress_holds_and_rejects_the_other_side_committed(v
     assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_COMMITTED);
 }
 
+/* Open loop: the ego never moves toward the committed lane (a recorded drive
+ * replayed, a controller that refuses). The commitment expires after
+ * lc_timeout_factor * lc_duration_s without lateral progress, the dwell
+ * starts, and the decision after the dwell is a fresh one. */
+static void lane_change_the_ego_does_not_follow_expires_after_the_timeout(void **state)
+{
+    int i, held = 0;
+    int64_t t0, timeout_us = (int64_t)(P.lc_timeout_factor * P.lc_duration_s * 1e6);
+    (void)state;
+    road(3, 1);
+    add_obj(CORMP_CLASS_STATIC, 120.0, 0.0, 0.0, 0.0); /* blocks the ego lane */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.maneuver, CORMP_M_CLR);
+    assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING);
+    t0 = now_us;
+    while (now_us - t0 < timeout_us) {
+        assert_int_equal(step(), CORMP_OK);
+        if (now_us - t0 <= timeout_us) {
+            assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING); /* held up to the timeout */
+            assert_int_equal(out.maneuver, CORMP_M_CLR);
+            held++;
+        }
+    }
+    assert_int_equal(held, 90); /* 9 s of 0.1 s cycles */
+    assert_int_equal(ctx.n_lc_expired, 0);
+    assert_int_equal(step(), CORMP_OK); /* 9.1 s without progress */
+    assert_int_equal(out.lat_mode, CORMP_LAT_KEEP);
+    assert_int_equal(ctx.n_lc_expired, 1);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_DWELL);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_DWELL);
+    assert_false(out.maneuver == CORMP_M_CLR || out.maneuver == CORMP_M_CLL);
+    for (i = 0; i < 19; i++) { /* the dwell: no lateral decision for 2 s */
+        assert_int_equal(step(), CORMP_OK);
+        assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_DWELL);
+        assert_int_equal(out.lat_mode, CORMP_LAT_KEEP);
+    }
+    now_us += 100000;
+    assert_int_equal(step(), CORMP_OK); /* after the dwell: a fresh decision */
+    assert_true(out.eval[CORMP_M_CLR].feasible);
+    assert_int_equal(out.maneuver, CORMP_M_CLR);
+    assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING);
+}
+
+/* A change that is being driven, even slowly, is not expired: every 0.25 m
+ * of lateral progress toward the target renews the commitment. */
+static void lane_change_with_lateral_progress_is_held_past_the_timeout(void **state)
+{
+    int i;
+    int64_t timeout_us = (int64_t)(P.lc_timeout_factor * P.lc_duration_s * 1e6);
+    (void)state;
+    road(3, 1);
+    add_obj(CORMP_CLASS_STATIC, 120.0, 0.0, 0.0, 0.0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.maneuver, CORMP_M_CLR);
+    for (i = 1; i <= 140; i++) { /* 14 s, 0.3 m to the right every 4 s */
+        if (i % 40 == 0) {
+            int l;
+            for (l = 0; l < (int)w.n_lane; l++) {
+                w.lane[l].c[0] += 0.3; /* the ego moves right: the lanes move left in its frame */
+            }
+        }
+        assert_int_equal(step(), CORMP_OK);
+        assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING);
+    }
+    assert_int_equal(ctx.n_lc_expired, 0);
+    /* then no more progress: it expires one timeout after the last one (at 12 s) */
+    for (i = 0; i < 200 && out.lat_mode == CORMP_LAT_CHANGING; i++) {
+        assert_int_equal(step(), CORMP_OK);
+    }
+    assert_int_equal(out.lat_mode, CORMP_LAT_KEEP);
+    assert_int_equal(ctx.n_lc_expired, 1);
+    assert_true(now_us - ctx.lc_progress_us > timeout_us);
+    assert_true(now_us - ctx.lc_progress_us <= timeout_us + 100000);
+}
+
 static void above_the_limit_holding_speed_rejected_speed_limit(void **state)
 {
     (void)state;
@@ -700,6 +775,101 @@ static void negative_sizes_and_out_of_range_values_rejected_range_with_fallback(
     expect_invalid(CORMP_ERR_RANGE);
 }
 
+/* The fuzzers' lanes (fuzz/regress/adapter_road/F5-*): finite values that
+ * made the outputs NaN or Inf are refused by the physical bounds. */
+static void lanes_outside_physical_bounds_rejected_range_with_fallback(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.lane[0].width_m = 1.8e-307;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].width_m = 0.99;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].speed_limit_mps = 1.85e-307;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].c[3] = -5.5e303;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].c[3] = 0.011;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].c[2] = -0.051;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(1, 0);
+    w.lane[0].c[1] = 1.01;
+    expect_invalid(CORMP_ERR_RANGE);
+    road(2, 0);
+    w.lane[1].speed_limit_mps = 0.5; /* any lane, not only the ego's */
+    expect_invalid(CORMP_ERR_RANGE);
+    /* the bounds themselves are accepted and planned on with finite outputs */
+    road(1, 0);
+    w.lane[0].width_m = 1.0;
+    w.lane[0].speed_limit_mps = 1.0;
+    w.lane[0].c[1] = 1.0;
+    w.lane[0].c[2] = 0.05;
+    w.lane[0].c[3] = -0.01;
+    w.ego.speed_mps = 1.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.status, CORMP_OK);
+    assert_true(isfinite(out.margin));
+    {
+        int m, k;
+        for (m = 0; m < CORMP_N_MANEUVERS; m++) {
+            assert_true(isfinite(out.eval[m].value));
+            for (k = 0; k < CORMP_BEZIER_POINTS; k++) {
+                assert_true(isfinite(out.eval[m].ctrl_x_m[k]) && isfinite(out.eval[m].ctrl_y_m[k]));
+            }
+        }
+    }
+}
+
+/* Behind validation: a maneuver with any number that is not finite is made
+ * infeasible (NUMERIC) and its published figures are zeroed, so the decision
+ * never picks it and nothing non-finite is published. */
+static void a_maneuver_with_a_non_finite_number_is_rejected_numeric(void **state)
+{
+    cormp_eval_t e;
+    int k, m;
+    (void)state;
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, 60.0, 0.0, 10.0, 0.0);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(out.eval[CORMP_M_KLD].reject, CORMP_REJ_NONE);
+    e = out.eval[CORMP_M_KLD];
+    cormp_guard_numeric(&ctx.scene, CORMP_M_KLD, &e); /* all finite: untouched */
+    assert_memory_equal(&e, &out.eval[CORMP_M_KLD], sizeof e);
+
+    e.ctrl_y_m[2] = (double)NAN;
+    cormp_guard_numeric(&ctx.scene, CORMP_M_KLD, &e);
+    assert_int_equal(e.reject, CORMP_REJ_NUMERIC);
+    assert_false(e.feasible);
+    NEAR(e.value, 0.0, 0.0);
+    for (k = 0; k < CORMP_BEZIER_POINTS; k++) {
+        NEAR(e.ctrl_y_m[k], 0.0, 0.0);
+    }
+    e = out.eval[CORMP_M_KLA];
+    e.value = (double)INFINITY;
+    cormp_guard_numeric(&ctx.scene, CORMP_M_KLA, &e);
+    assert_int_equal(e.reject, CORMP_REJ_NUMERIC);
+    e = out.eval[CORMP_M_KLS];
+    e.mu[CORMP_R_ENERGY] = (double)NAN;
+    cormp_guard_numeric(&ctx.scene, CORMP_M_KLS, &e);
+    assert_int_equal(e.reject, CORMP_REJ_NUMERIC);
+    assert_int_equal(e.state[CORMP_R_SAFETY], CORMP_S_LOSS);
+    /* a sample of the trajectory */
+    e = out.eval[CORMP_M_STOP];
+    ctx.scene.traj[CORMP_M_STOP].v[5] = (double)NAN;
+    cormp_guard_numeric(&ctx.scene, CORMP_M_STOP, &e);
+    assert_int_equal(e.reject, CORMP_REJ_NUMERIC);
+    for (m = 0; m < CORMP_N_MANEUVERS; m++) {
+        assert_true(isfinite(out.eval[m].value));
+    }
+    assert_string_equal(cormp_reject_str(CORMP_REJ_NUMERIC), "numeric");
+}
+
 static void counts_over_capacity_rejected_capacity_with_fallback(void **state)
 {
     (void)state;
@@ -814,6 +984,13 @@ static void names_are_stable_and_never_null(void **state)
     assert_string_equal(cormp_resource_str(CORMP_R_APRIORI), "APRIORI");
     assert_string_equal(cormp_status_str(CORMP_ERR_NO_EGO_LANE), "no_ego_lane");
     assert_string_equal(cormp_status_str((cormp_status_t)-99), "unknown");
+    /* fuzz/regress/outputs/F3-maneuver-status-int32-min: no negation of INT32_MIN */
+    assert_string_equal(cormp_status_str((cormp_status_t)INT32_MIN), "unknown");
+    assert_string_equal(cormp_status_str((cormp_status_t)(INT32_MIN + 1)), "unknown");
+    assert_string_equal(cormp_status_str((cormp_status_t)INT32_MAX), "unknown");
+    assert_string_equal(cormp_status_str((cormp_status_t)1), "unknown");
+    assert_string_equal(cormp_status_str(CORMP_ERR_DUPLICATE), "duplicate");
+    assert_string_equal(cormp_status_str(CORMP_OK), "ok");
 }
 
 int main(void)
@@ -841,6 +1018,8 @@ int main(void)
         T(solid_double_and_road_edge_lines_rejected_solid_line),
         T(lane_change_right_after_another_rejected_dwell),
         T(lane_change_in_progress_holds_and_rejects_the_other_side_committed),
+        T(lane_change_the_ego_does_not_follow_expires_after_the_timeout),
+        T(lane_change_with_lateral_progress_is_held_past_the_timeout),
         T(above_the_limit_holding_speed_rejected_speed_limit),
         T(faster_lane_limit_respected_by_lane_change),
         T(red_light_too_close_to_stop_rejects_stop_dynamics),
@@ -857,6 +1036,8 @@ int main(void)
         T(explanation_names_the_decision_the_runner_up_and_the_rejections),
         T(nan_and_inf_inputs_rejected_not_finite_with_fallback),
         T(negative_sizes_and_out_of_range_values_rejected_range_with_fallback),
+        T(lanes_outside_physical_bounds_rejected_range_with_fallback),
+        T(a_maneuver_with_a_non_finite_number_is_rejected_numeric),
         T(counts_over_capacity_rejected_capacity_with_fallback),
         T(enums_out_of_range_rejected_enum_with_fallback),
         T(duplicate_ids_rejected_duplicate_with_fallback),
