@@ -24,8 +24,9 @@ tail -3 "$build/ctest.log"
 
 # src/ only: not the tests, not the generated LCM code, not tools/ or fuzz/.
 gcovr -r "$here" --object-directory "$build" --filter "$here/src/" --exclude-unreachable-branches \
-  --exclude-throw-branches --print-summary -s --txt "$build/coverage-src.txt" >/dev/null 2>"$build/gcovr.log"
+  --print-summary --txt "$build/coverage-src.txt" >"$build/coverage-summary.txt" 2>"$build/gcovr.log"
 cat "$build/coverage-src.txt"
+echo "src/ total: $(grep -E '^(lines|branches):' "$build/coverage-summary.txt" | tr '\n' ' ')"
 core=$(gcovr -r "$here" --object-directory "$build" --filter "$here/src/core/" --exclude-unreachable-branches \
   --print-summary 2>/dev/null | sed -n 's/^lines: \([0-9.]*\)%.*/\1/p')
 branch=$(gcovr -r "$here" --object-directory "$build" --filter "$here/src/core/" --exclude-unreachable-branches \
