@@ -76,6 +76,16 @@ typedef struct {
                                     collision test and gaps shrink by it in the safety resource. */
     double growth_mps;           /* m/s, default 0.1: and by growth_mps * t (prediction uncertainty growing
                                     with the look-ahead time t). */
+    double growth_lat_max_m;     /* m, [0, 5], default 0.1: the lateral part of that growth is at most this
+                                    (collision test and mu_lat): an object predicted along its lane does not
+                                    wander sideways as its longitudinal uncertainty grows (lane changes are
+                                    predicted explicitly), and with the full 0.4 m at 4 s two wide vehicles
+                                    in adjacent 3.5 m lanes (NGSIM US-101) overlapped. The lateral
+                                    collision margin is inflate_lat_m + sigma_k pos_std_m + min(growth_mps t,
+                                    growth_lat_max_m): 0.6 m at most with the defaults and pos_std 0.1 m.
+                                    An object side by side with the ego now and laterally clear of it by c
+                                    less than that has the margin c / 2 (the present cannot be planned away;
+                                    a maneuver that halves c collides). */
 
     /* ---- safety resource: RSS (evaluation.c, computed in identification.c) ---- */
     double rss_response_s;       /* s, default 0.75 (ad-rss-lib tests use 0.5-1): rho in

@@ -61,7 +61,10 @@ typedef enum {
     CORMP_FB_INVALID_INPUT = 1,  /* the snapshot failed validation */
     CORMP_FB_NONE_FEASIBLE = 2,  /* no maneuver is feasible: strongest allowed braking */
     CORMP_FB_STALE_INPUT = 3,    /* set by the daemon / replay: an input is stale or missing */
-    CORMP_FB_COUNT = 4
+    CORMP_FB_LEAST_BAD = 4,      /* no maneuver is feasible and the threat is not ahead (behind or beside):
+                                    the keep-lane maneuver whose conflict comes latest, at its own
+                                    acceleration (braking hard would not help, or make a rear-end worse) */
+    CORMP_FB_COUNT = 5
 } cormp_fallback_t;
 
 #define CORMP_BEZIER_POINTS 4
@@ -145,6 +148,8 @@ typedef struct {
     double ytab[CORMP_PATH_TAB + 1]; /* path y at s = j * path_smax_m / CORMP_PATH_TAB */
     int8_t target_lane;           /* world.lane index the maneuver drives to */
     uint8_t dyn_fail;             /* the profile could not meet its goal within the hard bounds */
+    int16_t col_k;                /* first sample of an overlap (rule COLLISION), -1 none */
+    uint8_t threat_ahead;         /* the object of that overlap (or of the smallest TTC) is ahead */
 } cormp_traj_t;
 
 typedef struct {

@@ -18,7 +18,10 @@
  *     started, when the ego makes no lateral progress toward the lane it is
  *     driven to for lc_timeout_factor * lc_duration_s (step.c);
  *   - the emergency fallback when nothing is feasible: STOP with a_min braking,
- *     fallback = CORMP_FB_NONE_FEASIBLE.
+ *     fallback = CORMP_FB_NONE_FEASIBLE, when the threat is ahead (or the
+ *     keep-lane maneuvers fail another rule); when the threat of the least-bad
+ *     keep-lane maneuver (see least_bad) is behind or beside, that maneuver at
+ *     its own acceleration, fallback = CORMP_FB_LEAST_BAD.
  */
 #include <string.h>
 
@@ -59,6 +62,36 @@ static int best_of(const cormp_output_t *out, double eps, unsigned mask)
             continue;
         }
         if (best < 0 || out->eval[m].value > out->eval[best].value + eps) {
+            best = m;
+        }
+    }
+    return best;
+}
+
+/* Nothing feasible: the keep-lane maneuver rejected only by the object
+ * rules (COLLISION or TTC) whose conflict is least bad: a TTC below the limit
+ * is better than an overlap, a larger TTC better than a smaller, a later
+ * overlap better than an earlier one; ties by the preference order. -1 if
+ * every keep-lane maneuver failed an earlier rule. */
+static int least_bad(const cormp_output_t *out, const cormp_scene_t *sc)
+{
+    int i, best = -1;
+    double best_score = -1.0;
+    for (i = 0; i < CORMP_N_MANEUVERS; i++) {
+        int m = cormp_tie_order[i];
+        double score;
+        if (is_lateral(m)) {
+            continue;
+        }
+        if (out->eval[m].reject == CORMP_REJ_TTC) {
+            score = 1000.0 + out->eval[m].ttc_min_s;
+        } else if (out->eval[m].reject == CORMP_REJ_COLLISION) {
+            score = (double)sc->traj[m].col_k;
+        } else {
+            continue;
+        }
+        if (score > best_score) {
+            best_score = score;
             best = m;
         }
     }
@@ -121,8 +154,19 @@ void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, corm
             ctx->has_lateral = 1;
             cormp_lat_watch_start(ctx, w, now_us, ctx->lc_origin_lane_id);
         }
+        int lb = least_bad(out, sc);
         cormp_fill_fallback(ctx, CORMP_FB_NONE_FEASIBLE, CORMP_OK, out);
         out->target_lane_id = w->lane[sc->ego_lane].id;
+        if (lb >= 0 && !sc->traj[lb].threat_ahead) {
+            /* the threat is behind or beside: braking hard does not avoid it
+             * (and makes a rear-end collision worse); drive the least-bad
+             * keep-lane maneuver, whose profile follows the traffic ahead */
+            out->maneuver = (uint8_t)lb;
+            out->fallback = CORMP_FB_LEAST_BAD;
+            out->target_lane_rel = out->eval[lb].target_lane_rel;
+            out->target_speed_mps = out->eval[lb].target_speed_mps;
+            out->accel_cmd_mps2 = out->eval[lb].accel_mps2;
+        }
         return;
     }
 

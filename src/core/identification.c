@@ -686,6 +686,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     double hy_e = 0.5 * w->ego.width_m + (is_lateral(m) ? hx_e * tr->slope_max : 0.0);
     double ylo = tr->y[0], yhi = tr->y[0], T = (double)(n - 1) * p->dt_s;
     double ttc_min = CORMP_FAR, gap_min = CORMP_FAR, safety = 1.0;
+    int ttc_ahead = 0;
     double margin = cormp_max(p->safe_lat_m, p->inflate_lat_m);
     path_t path;
     memset(&path, 0, sizeof path);
@@ -726,7 +727,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     /* Objects laterally within reach, nearest first (insertion sort). */
     for (i = 0; i < (int)sc->n_pred; i++) {
         const cormp_pred_t *pr = &sc->pred[i];
-        double unc_max = pr->unc0_m + p->growth_mps * T;
+        double unc_max = pr->unc0_m + cormp_min(p->growth_mps * T, p->growth_lat_max_m); /* lateral */
         double sep = cormp_max(pr->ymin - pr->hy - (yhi + hy_e), (ylo - hy_e) - (pr->ymax + pr->hy));
         int j = n_rel - 1;
         if (sep > margin + unc_max) {
@@ -744,11 +745,13 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     for (oi = 0; oi < n_rel && !collide; oi++) {
         const cormp_pred_t *pr = &sc->pred[order[oi]];
         double unc_max = pr->unc0_m + p->growth_mps * T;
+        double ulat_max = pr->unc0_m + cormp_min(p->growth_mps * T, p->growth_lat_max_m);
         double sep = seps[oi];
+        double latc0, lat_cap = 1e30;
         /* Clear by at least the collision margin all along: it can only
          * matter through mu_lat >= (sep - unc) / safe_lat; skip it when that
          * cannot go below the safety found so far. */
-        if (sep >= p->inflate_lat_m + unc_max && (sep - unc_max) / p->safe_lat_m >= safety) {
+        if (sep >= p->inflate_lat_m + ulat_max && (sep - ulat_max) / p->safe_lat_m >= safety) {
             continue;
         }
         /* Longitudinal bounds beyond which a sample adds nothing: mu_lon = 1
@@ -763,8 +766,19 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > far_ahead || 0.0 - pr->xmax - pr->hx - hx_e > far_behind) {
             continue;
         }
+        /* Side by side now, laterally clear by less than the margin (dense
+         * traffic, wide vehicles in narrow lanes): no maneuver can change the
+         * present, so the collision margin for this object is half of the
+         * clearance it has now; a maneuver that halves it collides. */
+        latc0 = fabs(pr->y[0] - tr->y[0]) - pr->hy - hy_e;
+        if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < p->inflate_lon_m + pr->unc0_m) {
+            lat_cap = 0.5 * latc0;
+        }
         for (k = 0; k < n; k++) {
-            double unc = pr->unc0_m + p->growth_mps * (double)k * p->dt_s;
+            double t = (double)k * p->dt_s;
+            double unc = pr->unc0_m + p->growth_mps * t;
+            double ulat = pr->unc0_m + cormp_min(p->growth_mps * t, p->growth_lat_max_m);
+            double lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
             double dx = pr->x[k] - tr->s[k];
             double lonc = fabs(dx) - pr->hx - hx_e;
             double latc, lat_meet, mu_lat;
@@ -773,17 +787,19 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             }
             latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
             lat_meet = latc;
-            if (dx > 0.0 && curved && latc - path.range < lat_need + unc) {
+            if (dx > 0.0 && curved && latc - path.range < lat_need + ulat) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
                 lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
             }
-            mu_lat = cormp_clamp((lat_meet - unc) / p->safe_lat_m, 0.0, 1.0);
-            if (!pr->follower && latc < p->inflate_lat_m + unc) {
+            mu_lat = cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+            if (!pr->follower && latc < lat_m) {
                 double closing = dx > 0.0 ? tr->v[k] - pr->vx : pr->vx - tr->v[k];
                 if (lonc < p->inflate_lon_m + unc) {
                     collide = 1; /* rejected: the remaining objects cannot change that */
+                    tr->col_k = (int16_t)k;
+                    tr->threat_ahead = (uint8_t)(dx - pr->hx > 0.0); /* its rear ahead of the ego's centre */
                     break;
                 }
                 /* TTC where the paths meet: for an object ahead, the lateral
@@ -792,8 +808,11 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                  * footprints inflated by inflate_lat_m only, the uncertainty
                  * growth belongs to the overlap test above. */
                 if (closing > 1e-6 && lat_meet < p->inflate_lat_m) {
-                    ttc_min = cormp_min(ttc_min, ttc_of(cormp_max(lonc, 0.0), closing,
-                                                        dx > 0.0 ? -tr->a[k] : tr->a[k]));
+                    double ttc = ttc_of(cormp_max(lonc, 0.0), closing, dx > 0.0 ? -tr->a[k] : tr->a[k]);
+                    if (ttc < ttc_min) {
+                        ttc_min = ttc;
+                        ttc_ahead = dx > 0.0;
+                    }
                 }
                 if (dx > 0.0) {
                     gap_min = cormp_min(gap_min, lonc);
@@ -812,6 +831,9 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     ev->ttc_min_s = ttc_min;
     ev->min_gap_m = gap_min;
     tr->mu_safety = safety;
+    if (!collide) {
+        tr->threat_ahead = (uint8_t)ttc_ahead;
+    }
     if (collide) {
         return CORMP_REJ_COLLISION;
     }
@@ -855,6 +877,8 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
     ev->ttc_min_s = CORMP_FAR;
     ev->min_gap_m = CORMP_FAR;
     tr->mu_safety = 0.0;
+    tr->col_k = -1;
+    tr->threat_ahead = 0;
     if (target < 0) {
         ev->reject = CORMP_REJ_NO_LANE;
         ev->target_lane_rel = (int8_t)(m == CORMP_M_CLL ? 1 : -1);
@@ -896,6 +920,8 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
                 ev->ttc_min_s = evals[q].ttc_min_s;
                 ev->min_gap_m = evals[q].min_gap_m;
                 tr->mu_safety = sc->traj[q].mu_safety;
+                tr->col_k = sc->traj[q].col_k;
+                tr->threat_ahead = sc->traj[q].threat_ahead;
                 return;
             }
         }

@@ -15,7 +15,10 @@
 #define CORMP_SPEED_GAIN 1.0       /* 1/s: a = gain * (v_target - v) near a target speed */
 #define CORMP_FOLLOW_KV 0.6        /* 1/s: speed term of the lead-following law */
 #define CORMP_FOLLOW_KG 0.2        /* 1/s^2: gap term of the lead-following law */
-#define CORMP_LAT_TURN_MPS 0.3     /* lateral speed above which an object changes lane */
+#define CORMP_LAT_TURN_MPS 0.5     /* lateral speed relative to its lane above which an object changes
+                                      lane: a lane change moves at 0.6-1 m/s; 0.05 rad of heading noise
+                                      at 15 m/s (NGSIM US-101) is 0.75 m/s in vy; at 0.3 m/s such
+                                      noise was predicted as drifts into the ego lane */
 #define CORMP_CENTRE_TOL_M 0.5     /* a lane change is complete within this of the centre */
 #define CORMP_STOP_ITER 8          /* bounded iterations of the stop deceleration */
 #define CORMP_FAR 1e3              /* "none" for ttc_min_s and min_gap_m */

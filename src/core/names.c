@@ -93,7 +93,7 @@ const char *cormp_lat_mode_str(int m)
 
 const char *cormp_fallback_str(int f)
 {
-    static const char *const t[] = {"none", "invalid_input", "none_feasible", "stale_input"};
+    static const char *const t[] = {"none", "invalid_input", "none_feasible", "stale_input", "least_bad"};
     return pick(t, CORMP_FB_COUNT, f);
 }
 

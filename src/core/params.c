@@ -52,6 +52,7 @@ void cormp_params_default(cormp_params_t *p)
     p->lc_duration_s = 6.0;
     p->lc_dwell_s = 2.0;
     p->lc_timeout_factor = 1.5;
+    p->growth_lat_max_m = 0.1;
     p->amber_decel_mps2 = 3.0;
     p->speed_tol_mps = 0.0;
     p->mass_kg = 1800.0;
@@ -109,6 +110,7 @@ static const range_t ranges[] = {
     F(lc_duration_s, 3.0, 6.0, 0),
     F(lc_dwell_s, 0.0, 60.0, 0),
     F(lc_timeout_factor, 1.0, 10.0, 0),
+    F(growth_lat_max_m, 0.0, 5.0, 0),
     F(amber_decel_mps2, 0.0, 15.0, 0),
     F(speed_tol_mps, 0.0, 5.0, 0),
     F(mass_kg, 0.0, 1e5, 1),

@@ -19,12 +19,17 @@
  * Prediction. T = horizon, D = vx * T. Control points are equally spaced in x
  * (x0, x0 + D/3, x0 + 2D/3, x0 + D), so x(u) = x0 + D u and u = t / T is the
  * time parameter at constant velocity.
- *   - in a lane, |vy| <= CORMP_LAT_TURN_MPS: follow the lane centre, keeping the
+ *   (vy_rel = vy - vx yc'(x0) is the lateral speed relative to the lane's direction)
+ *   - in a lane, |vy_rel| <= CORMP_LAT_TURN_MPS: follow the lane centre, keeping the
  *     lateral offset d = y0 - yc(x0): P0y = y0, P1y = y0 + yc'(x0) D/3,
  *     P2y = P3y - yc'(x3) D/3, P3y = yc(x3) + d (Hermite end tangents);
- *   - in a lane, |vy| > CORMP_LAT_TURN_MPS toward an existing neighbour lane:
+ *   - in a lane, |vy_rel| > CORMP_LAT_TURN_MPS toward an existing neighbour lane:
  *     P1y = y0 + vy T/3 (the lateral speed it has now), P2y = P3y = that
  *     lane's centre at x3 if vy * T reaches it, else y0 + vy T;
+ *   - the same toward its own lane's centre when it is more than
+ *     CORMP_CENTRE_TOL_M off it and moving back toward it (the end of a lane
+ *     change, or a car that drifted and corrects): it is not held on its
+ *     offset, which would keep it on the lane line;
  *   - pedestrians, bicycles and objects in no lane: a straight line at (vx, vy).
  */
 #include <math.h>
@@ -123,13 +128,23 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
     } else {
         const cormp_lane_t *l = &w->lane[lane];
         int next = -1;
-        if (fabs(o->vy_mps) > CORMP_LAT_TURN_MPS) {
-            next = cormp_lane_of_rel(sc, (int)l->rel_index + (o->vy_mps > 0.0 ? 1 : -1));
+        /* lateral speed relative to the lane's direction: on a curve or with
+         * the ego's heading off its lane, an object that follows its lane has
+         * a ground vy of vx times the lane's slope, which is no lane change */
+        double vy_rel = o->vy_mps - o->vx_mps * cormp_lane_dy(l, o->x_m);
+        double off = o->y_m - cormp_lane_y(l, o->x_m);
+        if (fabs(vy_rel) > CORMP_LAT_TURN_MPS) {
+            if (vy_rel * off < 0.0 && fabs(off) > CORMP_CENTRE_TOL_M) {
+                next = lane; /* moving back toward its own lane's centre: completing a change */
+            } else {
+                next = cormp_lane_of_rel(sc, (int)l->rel_index + (vy_rel > 0.0 ? 1 : -1));
+            }
         }
         if (next >= 0) {
             double yt = cormp_lane_y(&w->lane[next], x3);
-            double drift = o->y_m + o->vy_mps * T;
-            double y3 = (fabs(drift - o->y_m) >= fabs(yt - o->y_m)) ? yt : drift;
+            double base = cormp_lane_y(l, x3) + off; /* where following its lane would take it */
+            double drift = base + vy_rel * T;
+            double y3 = (fabs(drift - base) >= fabs(yt - base)) ? yt : drift;
             double p1 = o->y_m + o->vy_mps * T / 3.0;
             if ((p1 - o->y_m) * (p1 - y3) > 0.0) {
                 p1 = y3; /* never overshoot the target lane */

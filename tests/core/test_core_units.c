@@ -628,6 +628,143 @@ static void nothing_feasible_gives_the_flagged_emergency_fallback(void **state)
     assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_COLLISION);
 }
 
+/* Index of the prediction of world object src, -1 if it was not selected. */
+static int pred_of(int src)
+{
+    int i;
+    for (i = 0; i < (int)ctx.scene.n_pred; i++) {
+        if ((int)ctx.scene.pred[i].src == src) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+static double pred_end_y(int src)
+{
+    int i = pred_of(src);
+    assert_true(i >= 0);
+    return ctx.scene.pred[i].y[ctx.scene.n_samples - 1];
+}
+
+static double pred_end_x(int src)
+{
+    int i = pred_of(src);
+    assert_true(i >= 0);
+    return ctx.scene.pred[i].x[ctx.scene.n_samples - 1];
+}
+
+/* The ego's heading 0.05 rad off its lane (real headings are that noisy):
+ * in the ego frame every lane slopes by 0.05 and a car that follows the
+ * right lane has a ground vy of +0.75 m/s, toward the ego lane. It is a car
+ * following its lane, not a cut-in: predicted along its lane, not into the
+ * ego's. */
+static void object_following_a_sloped_lane_is_predicted_along_it(void **state)
+{
+    int l;
+    double yend;
+    (void)state;
+    road(2, 1);
+    for (l = 0; l < 2; l++) {
+        w.lane[l].c[1] = 0.05;
+    }
+    add_obj(CORMP_CLASS_CAR, 10.0, -3.5 + 0.05 * 10.0, 15.0, 0.75);
+    assert_int_equal(step(), CORMP_OK);
+    yend = pred_end_y(0);
+    NEAR(yend, cormp_lane_y(&w.lane[0], pred_end_x(0)), 0.01); /* still on the right lane's centre */
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+}
+
+/* A car 1 m off its lane centre moving back toward it (the end of its own
+ * lane change) is predicted to its centre, not held on the lane line. A car
+ * moving toward the ego lane at 1 m/s is still predicted into it (cut-in);
+ * 0.4 m/s sideways is within heading noise and predicted along its lane. */
+static void lateral_moves_relative_to_the_lane_are_predicted_by_their_direction(void **state)
+{
+    (void)state;
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, 30.0, 2.5, 15.0, 0.8); /* left lane, 1 m right of its centre, moving left */
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(pred_end_y(0), 3.5, 0.01);
+
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, 30.0, 3.5, 15.0, -1.0); /* cut-in from the left lane */
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(pred_end_y(0), 0.0, 0.01);
+
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, 30.0, 3.5, 15.0, -0.4); /* below CORMP_LAT_TURN_MPS */
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(pred_end_y(0), 3.5, 0.01);
+}
+
+/* Dense traffic with wide vehicles in narrow lanes (NGSIM US-101: 3.1-3.5 m
+ * lanes, 2.3-2.4 m wide vehicles): a car passing in the adjacent lane,
+ * 0.75 m clear of the ego's footprint, is no collision for keeping the lane
+ * (the lateral growth of the margin is capped at growth_lat_max_m; with the
+ * full growth the margin reached 0.85 m alongside and every keep-lane
+ * maneuver was rejected). */
+static void car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane(void **state)
+{
+    cormp_object_t *o;
+    int l;
+    (void)state;
+    road(2, 0);
+    for (l = 0; l < 2; l++) {
+        w.lane[l].width_m = 3.1;
+        w.lane[l].c[0] = 3.1 * (double)l;
+    }
+    w.ego.width_m = 2.4;
+    o = add_obj(CORMP_CLASS_CAR, -12.0, 3.1, 17.0, 0.0);
+    o->width_m = 2.3;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    assert_true(out.eval[CORMP_M_KLA].feasible);
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+    /* with the full lateral growth (the old behaviour) it is rejected */
+    P.growth_lat_max_m = 5.0;
+    assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_COLLISION);
+}
+
+/* Side by side now, 0.4 m clear (less than the collision margin): no maneuver
+ * can change the present, keeping the lane is feasible; moving toward it is not. */
+static void car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane(void **state)
+{
+    cormp_object_t *o;
+    (void)state;
+    road(2, 0);
+    w.ego.width_m = 2.4;
+    o = add_obj(CORMP_CLASS_CAR, 0.5, 2.75, 15.0, 0.0); /* 2.75 - 1.15 - 1.2 = 0.4 m clear */
+    o->width_m = 2.3;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_COLLISION);
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+}
+
+/* Nothing feasible, the threat beside and cutting in (not ahead): braking
+ * at a_min would not avoid it; the least-bad keep-lane maneuver is driven at
+ * its own acceleration, flagged LEAST_BAD. The threat-ahead case keeps
+ * the hard STOP (nothing_feasible_gives_the_flagged_emergency_fallback). */
+static void nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuver(void **state)
+{
+    (void)state;
+    road(2, 0);
+    add_obj(CORMP_CLASS_CAR, -3.0, 3.5, 16.0, -1.2);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_COLLISION);
+    assert_int_equal(rej(CORMP_M_STOP), CORMP_REJ_COLLISION);
+    assert_int_equal(out.fallback, CORMP_FB_LEAST_BAD);
+    assert_int_equal(out.maneuver, CORMP_M_KLS); /* all overlap at the same sample: the preference order */
+    NEAR(out.accel_cmd_mps2, out.eval[CORMP_M_KLS].accel_mps2, 1e-12);
+    assert_true(out.accel_cmd_mps2 > P.a_min_mps2 + 1.0);
+    assert_int_equal(out.target_lane_id, 200);
+    assert_string_equal(cormp_fallback_str(CORMP_FB_LEAST_BAD), "least_bad");
+}
+
 static void objects_below_min_exist_prob_are_ignored(void **state)
 {
     cormp_object_t *o;
@@ -1029,6 +1166,11 @@ int main(void)
         T(car_beside_the_ego_rejects_lane_change_collision),
         T(fast_car_closing_in_target_lane_rejects_lane_change_ttc),
         T(nothing_feasible_gives_the_flagged_emergency_fallback),
+        T(object_following_a_sloped_lane_is_predicted_along_it),
+        T(lateral_moves_relative_to_the_lane_are_predicted_by_their_direction),
+        T(car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane),
+        T(car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane),
+        T(nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuver),
         T(objects_below_min_exist_prob_are_ignored),
         T(far_lane_and_far_away_objects_are_not_interacting),
         T(keep_right_a_priori_lane_is_the_rightmost_free_lane_or_the_route),
