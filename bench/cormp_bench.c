@@ -1,7 +1,7 @@
 /*
  * cormp-bench: time cormp_step on generated scenes of 8, 32 and 64 objects.
  *
- *   cormp-bench [--cycles N] [--objects K] [--cpu C] [--warmup W]
+ *   cormp-bench [--cycles N] [--objects K] [--cpu C] [--warmup W] [--scene treadmill|drive]
  *
  * Each scene is a three-lane road (limit 25 m/s) with K objects drawn by a
  * fixed-seed generator: cars, trucks and motorbikes in the three lanes and in
@@ -10,10 +10,14 @@
  * cycles the objects move at their velocity and are wrapped back into the
  * window, so every cycle sees a different, equally busy scene. The clock is
  * read here, around cormp_step only (the core never reads a clock).
- * Prints per-cycle median, p99 and max in microseconds for each size. The ego
- * does not react to its decisions here (the scene is a treadmill), so dense
+ * Prints per-cycle median, p99 and max in microseconds for each size.
+ * Two scenes: "treadmill" (the ego keeps 20 m/s whatever it decides, so dense
  * scenes run into cycles where nothing is feasible; they are counted
- * ("fallbacks") and timed like the others.
+ * ("fallbacks") and timed like the others) and "drive" (the ego's speed
+ * follows the decision's acceleration, within [0, limit], so it follows its
+ * leads as a car would; static objects stand outside the ego lane, which the
+ * ego does not leave since lane changes are not driven here). Without
+ * --scene both are run.
  */
 #define _GNU_SOURCE
 #include <math.h>
@@ -34,6 +38,7 @@ static cormp_output_t out;
 static double samples[MAX_CYCLES];
 
 static uint32_t rng_state;
+static int drive_scene; /* the ego's speed follows its decisions */
 
 static uint32_t rng(void)
 {
@@ -109,6 +114,9 @@ static void make_scene(int n_obj)
         } else if (kind == 8) {
             o->cls = CORMP_CLASS_STATIC;
             o->x_m = uni(120.0, 200.0);
+            if (drive_scene && lane == 0) {
+                o->y_m += 3.5; /* the ego does not change lanes here: not in its lane */
+            }
         } else {
             o->cls = CORMP_CLASS_PEDESTRIAN;
             o->length_m = 0.6;
@@ -135,7 +143,14 @@ static void advance(double dt)
         } else if (o->x_m > 200.0) {
             o->x_m -= 280.0;
         }
-        if (fabs(o->y_m) < 2.0 && o->x_m > -25.0 && o->x_m < 40.0 && o->cls != CORMP_CLASS_PEDESTRIAN) {
+        if (drive_scene) {
+            /* the ego follows what is ahead; what closes in from behind does
+             * not react to it and is sent back */
+            if (fabs(o->y_m) < 2.0 && o->x_m > -25.0 && o->x_m < 0.0 && o->vx_mps > world.ego.speed_mps &&
+                o->cls != CORMP_CLASS_PEDESTRIAN) {
+                o->x_m = -80.0;
+            }
+        } else if (fabs(o->y_m) < 2.0 && o->x_m > -25.0 && o->x_m < 40.0 && o->cls != CORMP_CLASS_PEDESTRIAN) {
             /* about to run into the ego, which does not move in this bench:
              * send it back to the far end of the window it came from */
             o->x_m = o->vx_mps < world.ego.speed_mps ? 200.0 : -80.0;
@@ -192,6 +207,11 @@ static int run(int n_obj, int cycles, int warmup)
                 fprintf(stderr, "cycle %d: %s\n", i, buf);
             }
         }
+        if (drive_scene) {
+            double v = world.ego.speed_mps + out.accel_cmd_mps2 * 0.1;
+            world.ego.speed_mps = v < 0.0 ? 0.0 : (v > 25.0 ? 25.0 : v);
+            world.ego.accel_mps2 = out.accel_cmd_mps2;
+        }
         advance(0.1);
     }
     qsort(samples, (size_t)cycles, sizeof samples[0], cmp_double);
@@ -199,9 +219,9 @@ static int run(int n_obj, int cycles, int warmup)
     if (k >= cycles) {
         k = cycles - 1;
     }
-    printf("objects %2d  cycles %d  interacting(mean) %5.1f  median %7.2f us  p99 %7.2f us  max %7.2f us"
+    printf("%-9s objects %2d  cycles %d  interacting(mean) %5.1f  median %7.2f us  p99 %7.2f us  max %7.2f us"
            "  fallbacks %d\n",
-           n_obj, cycles, (double)n_inter / (double)cycles, samples[cycles / 2], samples[k], samples[cycles - 1], fb);
+           drive_scene ? "drive" : "treadmill", n_obj, cycles, (double)n_inter / (double)cycles, samples[cycles / 2], samples[k], samples[cycles - 1], fb);
     return 0;
 }
 
@@ -209,13 +229,14 @@ static void usage(void)
 {
     puts("usage: cormp-bench [--cycles N (default 5000)] [--objects K (default: 8, 32 and 64)]\n"
          "                   [--warmup W (default 100)] [--cpu C (pin to one core)]\n"
+         "                   [--scene treadmill|drive (default: both)]\n"
          "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds.\n"
          "CORMP_BENCH_EXPLAIN=1 prints the explanation of the first fallback cycles to stderr.");
 }
 
 int main(int argc, char **argv)
 {
-    int cycles = 5000, warmup = 100, objects = 0, i, cpu = -1;
+    int cycles = 5000, warmup = 100, objects = 0, i, cpu = -1, scene = -1, sc;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--cycles") == 0 && i + 1 < argc) {
             cycles = atoi(argv[++i]);
@@ -225,6 +246,16 @@ int main(int argc, char **argv)
             warmup = atoi(argv[++i]);
         } else if (strcmp(argv[i], "--cpu") == 0 && i + 1 < argc) {
             cpu = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--scene") == 0 && i + 1 < argc) {
+            i++;
+            if (strcmp(argv[i], "treadmill") == 0) {
+                scene = 0;
+            } else if (strcmp(argv[i], "drive") == 0) {
+                scene = 1;
+            } else {
+                fprintf(stderr, "cormp-bench: --scene must be treadmill or drive\n");
+                return 2;
+            }
         } else {
             usage();
             return strcmp(argv[i], "--help") == 0 ? 0 : 2;
@@ -243,8 +274,18 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    if (objects > 0) {
-        return run(objects, cycles, warmup);
+    for (sc = 0; sc < 2; sc++) {
+        if (scene >= 0 && sc != scene) {
+            continue;
+        }
+        drive_scene = sc;
+        if (objects > 0) {
+            if (run(objects, cycles, warmup)) {
+                return 1;
+            }
+        } else if (run(8, cycles, warmup) || run(32, cycles, warmup) || run(64, cycles, warmup)) {
+            return 1;
+        }
     }
-    return run(8, cycles, warmup) || run(32, cycles, warmup) || run(64, cycles, warmup);
+    return 0;
 }
