@@ -162,6 +162,15 @@ typedef struct {
     uint16_t n_pred;
     cormp_pred_t pred[CORMP_MAX_OBJECTS];
     cormp_traj_t traj[CORMP_N_MANEUVERS];
+    /* The keep-lane maneuvers' first path estimate and lead candidates, the
+     * same for all four within a cycle: built once (est_valid), reused. */
+    uint8_t est_valid;
+    uint8_t est_curved;
+    uint8_t est_nc;
+    uint8_t est_idx[CORMP_MAX_OBJECTS];
+    double est_d, est_smax, est_range, est_hx_max;
+    double est_tab[CORMP_PATH_TAB + 1];
+    double est_y[CORMP_MAX_SAMPLES];
 } cormp_scene_t;
 
 /* Planner context: all state that persists across cycles. Owned by the

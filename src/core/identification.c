@@ -98,6 +98,7 @@ typedef struct {
     double tab[PATH_TAB + 1]; /* y at s = j * s_max / PATH_TAB */
     int curved;               /* the tabulated y varies by more than 5 cm */
     double range;             /* max |y(s) - y(0)| over the table */
+    double lead_hx_max;       /* largest half length among the lead candidates */
 } path_t;
 
 static double beta(double u)
@@ -113,7 +114,8 @@ static double path_y(const path_t *pa, double s)
     double u = cormp_clamp(s / pa->D, 0.0, 1.0);
     double b = beta(u);
     double y0 = cormp_lane_y(pa->l0, s);
-    return y0 + (1.0 - b) * pa->off0 + b * (cormp_lane_y(pa->lt, s) - y0) + pa->m0 * pa->D * u * (1.0 - u) * (1.0 - u);
+    double dl = pa->lt == pa->l0 ? 0.0 : cormp_lane_y(pa->lt, s) - y0; /* y - y is exactly 0 */
+    return y0 + (1.0 - b) * pa->off0 + b * dl + pa->m0 * pa->D * u * (1.0 - u) * (1.0 - u);
 }
 
 static double path_ddy(const path_t *pa, double s)
@@ -166,9 +168,10 @@ static double path_y_fast(const path_t *pa, double s)
 /* Objects that may lead the ego on this maneuver: ahead at some sample and
  * laterally within reach of the path. */
 static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
-                           const cormp_traj_t *tr, int n, uint8_t idx[CORMP_MAX_OBJECTS])
+                           const cormp_traj_t *tr, int n, uint8_t idx[CORMP_MAX_OBJECTS], double *hx_max)
 {
     int i, k, c = 0;
+    *hx_max = 0.0;
     double ylo = tr->y[0], yhi = tr->y[0];
     double hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
     for (k = 1; k < n; k++) {
@@ -186,6 +189,7 @@ static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, cons
             }
         }
         idx[c++] = (uint8_t)i;
+        *hx_max = cormp_max(*hx_max, pr->hx);
     }
     /* sorted by the smallest x each reaches over the horizon, so that the
      * nearest-lead search can stop early (insertion sort, at most 64) */
@@ -215,8 +219,8 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         const cormp_pred_t *pr = &sc->pred[idx[c]];
         double dx = pr->x[k] - s;
         double g;
-        if (found && pr->xmin - s - 25.0 - hx_e > *gap) {
-            break; /* every later candidate is at least this far (25 m: the longest hx) */
+        if (found && pr->xmin - s - path->lead_hx_max - hx_e > *gap) {
+            break; /* every later candidate is at least this far */
         }
         if (dx <= 0.0) {
             continue;
@@ -390,11 +394,36 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
-    path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
-    for (k = 0; k < n; k++) {
-        tr->y[k] = path_y_fast(&path, tr->s[k]); /* estimate: the table is close enough */
+    if (target_lane == sc->ego_lane && sc->est_valid && sc->est_d == path.D) {
+        /* the keep-lane estimate does not depend on the maneuver */
+        path.s_max = sc->est_smax;
+        path.inv_ds = (double)PATH_TAB / path.s_max;
+        memcpy(path.tab, sc->est_tab, sizeof path.tab);
+        path.curved = sc->est_curved;
+        path.range = sc->est_range;
+        memcpy(tr->y, sc->est_y, (size_t)n * sizeof tr->y[0]);
+        nc = sc->est_nc;
+        memcpy(idx, sc->est_idx, (size_t)nc);
+        path.lead_hx_max = sc->est_hx_max;
+    } else {
+        path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
+        for (k = 0; k < n; k++) {
+            tr->y[k] = path_y_fast(&path, tr->s[k]); /* estimate: the table is close enough */
+        }
+        nc = lead_candidates(p, w, sc, tr, n, idx, &path.lead_hx_max);
+        if (target_lane == sc->ego_lane) {
+            sc->est_d = path.D;
+            sc->est_smax = path.s_max;
+            memcpy(sc->est_tab, path.tab, sizeof path.tab);
+            sc->est_curved = (uint8_t)path.curved;
+            sc->est_range = path.range;
+            memcpy(sc->est_y, tr->y, (size_t)n * sizeof tr->y[0]);
+            sc->est_nc = (uint8_t)nc;
+            memcpy(sc->est_idx, idx, (size_t)nc);
+            sc->est_hx_max = path.lead_hx_max;
+            sc->est_valid = 1;
+        }
     }
-    nc = lead_candidates(p, w, sc, tr, n, idx);
 
     if (m == CORMP_M_KLD) {
         double gap = 0.0, vl = 0.0;

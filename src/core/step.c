@@ -217,12 +217,11 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
 static int all_finite(const double *x, int n)
 {
     int i;
+    double z = 0.0;
     for (i = 0; i < n; i++) {
-        if (!isfinite(x[i])) {
-            return 0;
-        }
+        z += x[i] * 0.0; /* 0 for a finite x, NaN for NaN or Inf: no branch per element */
     }
-    return 1;
+    return z == 0.0;
 }
 
 void cormp_guard_numeric(const cormp_scene_t *sc, int m, cormp_eval_t *e)

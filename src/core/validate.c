@@ -89,10 +89,36 @@ static cormp_status_t check_lane(const cormp_lane_t *l)
     return CORMP_OK;
 }
 
+/* Open-addressing set of object ids (twice the capacity: at most half full,
+ * so a probe sequence is short and always ends at an empty slot). */
+#define ID_SLOTS (2 * CORMP_MAX_OBJECTS)
+typedef char cormp_id_slots_power_of_two[(ID_SLOTS & (ID_SLOTS - 1)) == 0 ? 1 : -1];
+
+/* 1 if id is already in the set, else inserts it and returns 0. */
+static int id_seen(uint32_t *slot, uint8_t *used, uint32_t id)
+{
+    uint32_t h = ((id * 2654435761u) >> 16) & (ID_SLOTS - 1); /* Knuth's multiplicative hash */
+    int probe;
+    for (probe = 0; probe < ID_SLOTS; probe++) {
+        uint32_t k = (h + (uint32_t)probe) & (ID_SLOTS - 1);
+        if (!used[k]) {
+            used[k] = 1;
+            slot[k] = id;
+            return 0;
+        }
+        if (slot[k] == id) {
+            return 1;
+        }
+    }
+    return 1; /* not reached: more ids than slots is refused as CAPACITY first */
+}
+
 cormp_status_t cormp_world_check(const cormp_world_t *w)
 {
     int i, j, n_ego = 0;
     cormp_status_t st;
+    uint32_t id_slot[ID_SLOTS];
+    uint8_t id_used[ID_SLOTS];
     if (w == NULL) {
         return CORMP_ERR_NULL;
     }
@@ -104,15 +130,14 @@ cormp_status_t cormp_world_check(const cormp_world_t *w)
     if (st != CORMP_OK) {
         return st;
     }
+    memset(id_used, 0, sizeof id_used);
     for (i = 0; i < (int)w->n_obj; i++) {
         st = check_object(&w->obj[i]);
         if (st != CORMP_OK) {
             return st;
         }
-        for (j = 0; j < i; j++) {
-            if (w->obj[j].id == w->obj[i].id) {
-                return CORMP_ERR_DUPLICATE;
-            }
+        if (id_seen(id_slot, id_used, w->obj[i].id)) {
+            return CORMP_ERR_DUPLICATE;
         }
     }
     for (i = 0; i < (int)w->n_lane; i++) {
