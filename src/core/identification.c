@@ -804,16 +804,16 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             lat_cap = 0.5 * latc0;
         }
         for (k = 0; k < n; k++) {
-            double t = (double)k * p->dt_s;
-            double unc = pr->unc0_m + p->growth_mps * t;
-            double ulat = pr->unc0_m + cormp_min(p->growth_mps * t, p->growth_lat_max_m);
-            double lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
             double dx = pr->x[k] - tr->s[k];
             double lonc = fabs(dx) - pr->hx - hx_e;
-            double latc, lat_meet, mu_lat;
+            double t, unc, ulat, lat_m, latc, lat_meet, mu_lat;
             if (lonc > (dx > 0.0 ? far_ahead : far_behind)) {
                 continue;
             }
+            t = (double)k * p->dt_s;
+            unc = pr->unc0_m + p->growth_mps * t;
+            ulat = pr->unc0_m + cormp_min(p->growth_mps * t, p->growth_lat_max_m);
+            lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
             latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
             lat_meet = latc;
             if (dx > 0.0 && curved && latc - path.range < lat_need + ulat) {
@@ -822,7 +822,11 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
                 lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
             }
-            mu_lat = cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+            /* x >= s > 0 gives x / s >= 1: the clamp's 1 without the division */
+            mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0 : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+            if (mu_lat >= safety && latc >= lat_m) {
+                continue; /* laterally clear: no overlap, no TTC, no gap, cannot lower the safety */
+            }
             if (!pr->follower && latc < lat_m) {
                 double closing = dx > 0.0 ? tr->v[k] - pr->vx : pr->vx - tr->v[k];
                 if (lonc < p->inflate_lon_m + unc) {
@@ -847,11 +851,16 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                     gap_min = cormp_min(gap_min, lonc);
                 }
             }
-            if (mu_lat < 1.0) {
+            if (mu_lat < safety) {
+                /* min(safety, max(mu_lon, mu_lat)) cannot change when mu_lat >= safety */
                 double gap = lonc - unc, d, mu_lon;
-                d = dx > 0.0 ? rss(p, tr->v[k], vo) : rss(p, vo, tr->v[k]);
-                /* cormp_mu_safety_pair, inlined */
-                mu_lon = gap <= 0.0 ? 0.0 : (d <= 0.0 ? 1.0 : cormp_min(1.0, gap / d));
+                if (gap <= 0.0) {
+                    mu_lon = 0.0;
+                } else {
+                    d = dx > 0.0 ? rss(p, tr->v[k], vo) : rss(p, vo, tr->v[k]);
+                    /* cormp_mu_safety_pair, inlined */
+                    mu_lon = d <= 0.0 ? 1.0 : cormp_min(1.0, gap / d);
+                }
                 mu_lon = cormp_max(mu_lon, mu_lat);
                 safety = cormp_min(safety, mu_lon);
             }

@@ -166,15 +166,18 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
         double a0 = c[0], a1 = 3.0 * (c[1] - c[0]), a2 = 3.0 * (c[0] - 2.0 * c[1] + c[2]);
         double a3 = c[3] - c[0] + 3.0 * (c[1] - c[2]);
         double inv = 1.0 / (double)(n - 1);
-        pr->ymin = pr->ymax = o->y_m;
-        for (k = 0; k < n; k++) {
+        double ylo = o->y_m, yhi = o->y_m;
+        for (k = 0; k < n; k++) { /* no dependence between samples: vectorised */
             double u = (double)k * inv;
-            double y = a0 + u * (a1 + u * (a2 + u * a3));
             pr->x[k] = o->x_m + D * u;
-            pr->y[k] = y;
-            pr->ymin = cormp_min(pr->ymin, y);
-            pr->ymax = cormp_max(pr->ymax, y);
+            pr->y[k] = a0 + u * (a1 + u * (a2 + u * a3));
         }
+        for (k = 0; k < n; k++) {
+            ylo = cormp_min(ylo, pr->y[k]);
+            yhi = cormp_max(yhi, pr->y[k]);
+        }
+        pr->ymin = ylo;
+        pr->ymax = yhi;
         pr->xmin = cormp_min(pr->x[0], pr->x[n - 1]);
         pr->xmax = cormp_max(pr->x[0], pr->x[n - 1]);
     }
