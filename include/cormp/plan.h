@@ -59,7 +59,8 @@ typedef enum {
 typedef enum {
     CORMP_FB_NONE = 0,
     CORMP_FB_INVALID_INPUT = 1,  /* the snapshot failed validation */
-    CORMP_FB_NONE_FEASIBLE = 2,  /* no maneuver is feasible: strongest allowed braking */
+    CORMP_FB_NONE_FEASIBLE = 2,  /* no maneuver is feasible and the threat is ahead (or the keep-lane
+                                    maneuvers fail another rule): STOP at a_min, the strongest braking */
     CORMP_FB_STALE_INPUT = 3,    /* set by the daemon / replay: an input is stale or missing */
     CORMP_FB_LEAST_BAD = 4,      /* no maneuver is feasible and the threat is not ahead (behind or beside):
                                     the keep-lane maneuver whose conflict comes latest, at its own

@@ -148,8 +148,9 @@ int cormp_explain(const cormp_output_t *out, char *buf, int len)
     m = out->maneuver < CORMP_N_MANEUVERS ? out->maneuver : CORMP_M_STOP;
     e = &out->eval[m];
     if (out->fallback != CORMP_FB_NONE) {
-        put(buf, len, &pos, "%s fallback (%s, status %s): brake %.1f m/s^2", cormp_maneuver_str(m),
-            cormp_fallback_str(out->fallback), cormp_status_str((cormp_status_t)out->status), out->accel_cmd_mps2);
+        put(buf, len, &pos, "%s fallback (%s, status %s): %s %.1f m/s^2", cormp_maneuver_str(m),
+            cormp_fallback_str(out->fallback), cormp_status_str((cormp_status_t)out->status),
+            out->accel_cmd_mps2 < 0.0 ? "brake" : "accel", out->accel_cmd_mps2);
     } else {
         put(buf, len, &pos, "%s V=%.2f", cormp_maneuver_str(m), e->value);
         if (out->runner_up >= 0) {

@@ -763,6 +763,11 @@ static void nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuve
     assert_true(out.accel_cmd_mps2 > P.a_min_mps2 + 1.0);
     assert_int_equal(out.target_lane_id, 200);
     assert_string_equal(cormp_fallback_str(CORMP_FB_LEAST_BAD), "least_bad");
+    {
+        char line[400];
+        (void)cormp_explain(&out, line, (int)sizeof line);
+        assert_non_null(strstr(line, "KLS fallback (least_bad, status ok)"));
+    }
 }
 
 static void objects_below_min_exist_prob_are_ignored(void **state)
