@@ -645,16 +645,41 @@ static void take_content(cormp_adapter_t *ad, int ch)
     }
 }
 
+/* a - b without signed overflow: saturates at INT64_MAX / INT64_MIN. */
+static int64_t sat_sub(int64_t a, int64_t b)
+{
+    if (b < 0 && a > INT64_MAX + b) {
+        return INT64_MAX;
+    }
+    if (b > 0 && a < INT64_MIN + b) {
+        return INT64_MIN;
+    }
+    return a - b;
+}
+
+/* Age of the channel's latest accepted message at now_us (saturating). */
+static int64_t channel_age(const cormp_adapter_channel_t *c, int64_t now_us)
+{
+    return sat_sub(now_us, c->utime_us);
+}
+
 /* The channel's latest accepted message is older than its staleness limit
- * (a channel without a limit never goes stale). */
+ * (a channel without a limit never goes stale), or so far in the future of
+ * now_us (the clock went back) that its age means nothing: that is stale
+ * too, never fresh for ever. */
 static int channel_stale(const cormp_adapter_t *ad, int ch, int64_t now_us)
 {
     const cormp_adapter_channel_t *c = &ad->ch[ch];
     int64_t lim = ad->cfg.stale_us[ch];
+    int64_t age;
     if (!c->have) {
         return 1;
     }
-    return lim > 0 && now_us - c->utime_us > lim;
+    if (lim <= 0) {
+        return 0;
+    }
+    age = channel_age(c, now_us);
+    return age > lim || age < -ad->cfg.max_future_us;
 }
 
 static int64_t restart_gap_us(const cormp_adapter_t *ad, int ch)
@@ -682,7 +707,12 @@ static int classify(cormp_adapter_t *ad, int ch, const void *data, int len, int6
     if (count_bad) {
         return CORMP_RX_COUNT;
     }
-    if (utime > now_us + ad->cfg.max_future_us) {
+    /* LCM utimes are microseconds since the epoch: zero (unset) or negative
+     * is no time at all, and would give an age that means nothing */
+    if (utime <= 0) {
+        return CORMP_RX_UTIME;
+    }
+    if (sat_sub(utime, now_us) > ad->cfg.max_future_us) {
         return CORMP_RX_FUTURE;
     }
     if (c->have && utime <= c->utime_us) {
@@ -691,7 +721,7 @@ static int classify(cormp_adapter_t *ad, int ch, const void *data, int len, int6
     /* A publisher that restarted counts from the beginning again; accept
      * that once its channel has been silent for its staleness limit (1 s
      * for a channel without one), never while it is fresh. */
-    if (c->have && seq <= c->seq && now_us - c->utime_us <= restart_gap_us(ad, ch)) {
+    if (c->have && seq <= c->seq && channel_age(c, now_us) <= restart_gap_us(ad, ch)) {
         return CORMP_RX_SEQ;
     }
     return check_content(ad, ch);
@@ -774,7 +804,7 @@ cormp_status_t cormp_adapter_build_world(const cormp_adapter_t *ad, int64_t now_
         const cormp_adapter_channel_t *c = &ad->ch[ch];
         int stale = channel_stale(ad, ch, now_us);
         if (age_us != NULL) {
-            age_us[ch] = c->have ? now_us - c->utime_us : -1;
+            age_us[ch] = c->have ? channel_age(c, now_us) : -1;
         }
         if (ad->cfg.stale_us[ch] > 0 && stale) {
             mask = (uint8_t)(mask | (1u << ch));

@@ -196,8 +196,9 @@ int cormp_adapter_channel_of(const cormp_adapter_t *ad, const char *channel_name
  * ad->unknown_channel and returns CORMP_ERR_RANGE.
  *
  * Checks, in this order: size (len 8..CORMP_MSG_MAX_BYTES), fingerprint,
- * decode and exact size, counts, utime not in the future (> now_us +
- * max_future_us) and strictly after the last accepted one, sequence number
+ * decode and exact size, counts, utime positive (UTIME: microseconds since
+ * the epoch, 0 is unset), not in the future (> now_us + max_future_us) and
+ * strictly after the last accepted one, sequence number
  * strictly increasing (a restart from a lower number is accepted once the
  * channel has been silent for its staleness limit, 1 s for a channel
  * without one: a restarted publisher), then per field: finite numbers,
@@ -211,8 +212,10 @@ CORMP_CHECK cormp_status_t cormp_adapter_handle(cormp_adapter_t *ad, int ch, con
  * Build the world snapshot at now_us from the latest accepted message of
  * each channel. Always fills *world (empty parts for missing channels),
  * *stale_mask (bit ch set: channel ch has a staleness limit and is missing
- * or older than it) and age_us[ch] (now_us - utime of the latest accepted,
- * -1 if never received); the optional channels' stale content is left out
+ * or older than it, or newer than now_us by more than max_future_us: a
+ * clock that went back) and age_us[ch] (now_us - utime of the latest
+ * accepted, saturated at INT64_MIN/INT64_MAX, -1 if never received); the
+ * optional channels' stale content is left out
  * of the world (no lights from a stale signals message). world->utime_us is
  * the objects' utime (the ego's if no objects were received).
  *

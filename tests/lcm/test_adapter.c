@@ -430,6 +430,64 @@ static void test_future_utime(void **state)
     assert_int_equal(send_ego(T0), CORMP_OK);
 }
 
+/* A utime of zero or below is no time (LCM utimes count from the epoch):
+ * refused at the door as UTIME, so no age is ever computed from it. */
+static void test_non_positive_utime_refused(void **state)
+{
+    uint8_t mask = 0;
+    int64_t age[CORMP_N_CHANNELS];
+    (void)state;
+    testmsg_command(&cmd, INT64_MIN + 59604, 1, 1, -1); /* the fuzz input of the age overflow */
+    assert_int_equal(send_cmd(T0), CORMP_ERR_TIME);
+    assert_rejected_once(CORMP_CH_COMMAND, CORMP_RX_UTIME);
+    assert_int_equal(cormp_adapter_take_command(&ad, NULL), 0);
+    testmsg_ego(&ego, 0, 1);
+    assert_int_equal(send_ego(T0), CORMP_ERR_TIME);
+    testmsg_ego(&ego, -1, 2);
+    assert_int_equal(send_ego(T0), CORMP_ERR_TIME);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_EGO, CORMP_RX_UTIME), 2);
+    /* never accepted: the channel is missing, not fresh */
+    assert_int_equal(cormp_adapter_build_world(&ad, T0, &world, &mask, age), CORMP_ERR_MISSING);
+    assert_int_equal(age[CORMP_CH_EGO], -1);
+    assert_int_equal(age[CORMP_CH_COMMAND], -1);
+    assert_true(mask & (1u << CORMP_CH_EGO));
+    testmsg_ego(&ego, 1, 3); /* the smallest real time is accepted */
+    assert_int_equal(send_ego(T0), CORMP_OK);
+}
+
+/* Ages never overflow: at a clock far from the message's utime they
+ * saturate, and an absurd age is stale, never fresh. */
+static void test_absurd_age_is_stale(void **state)
+{
+    uint8_t mask = 0;
+    int64_t age[CORMP_N_CHANNELS];
+    (void)state;
+    /* the receiver's clock near INT64_MAX: the future check does not overflow */
+    testmsg_ego(&ego, 1, 1);
+    assert_int_equal(send_ego(INT64_MAX), CORMP_OK);
+    testmsg_objects(&objs, 1, 1, 2);
+    assert_int_equal(send_objs(INT64_MAX), CORMP_OK);
+    testmsg_road(&road, 1, 1);
+    assert_int_equal(send_road(INT64_MAX), CORMP_OK);
+    testmsg_ego(&ego, INT64_MAX, 2);
+    assert_int_equal(send_ego(1000), CORMP_ERR_TIME);
+    assert_int_equal(ad.ch[CORMP_CH_EGO].last_reason, CORMP_RX_FUTURE);
+    /* planning at a clock before the epoch: now - utime would overflow */
+    assert_int_equal(cormp_adapter_build_world(&ad, INT64_MIN, &world, &mask, age), CORMP_ERR_STALE);
+    assert_int_equal(age[CORMP_CH_EGO], INT64_MIN);
+    assert_true(mask & (1u << CORMP_CH_EGO));
+    assert_int_equal(cormp_adapter_build_world(&ad, INT64_MAX, &world, &mask, age), CORMP_ERR_STALE);
+    assert_int_equal(age[CORMP_CH_OBJECTS], INT64_MAX - 1);
+
+    /* a clock that went back 2 s (more than max_future_us): stale too */
+    setup(NULL);
+    send_valid_scene(T0, 1);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 - 999999, &world, &mask, age), CORMP_OK);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 - 2000000, &world, &mask, age), CORMP_ERR_STALE);
+    assert_int_equal(age[CORMP_CH_ROAD], -2000000);
+    assert_int_equal(mask, 0x0f);
+}
+
 static void test_duplicate_ids(void **state)
 {
     (void)state;
@@ -750,6 +808,8 @@ int main(void)
         T(test_utime_must_increase),
         T(test_seq_must_increase_and_may_restart_after_stale),
         T(test_future_utime),
+        T(test_non_positive_utime_refused),
+        T(test_absurd_age_is_stale),
         T(test_duplicate_ids),
         T(test_no_ego_lane),
         T(test_unknown_channel),
