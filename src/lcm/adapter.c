@@ -10,30 +10,23 @@
 #include <math.h>
 #include <string.h>
 
-#define CORMP_PI 3.14159265358979323846
-
-/* Plausibility bounds, the same as the core's world validation (a message
- * the adapter accepts must give a world the core accepts; the adapter
- * tests check that with mutated messages). */
-#define MAX_SPEED_MPS 100.0
+/* Plausibility bounds: a message the adapter accepts must give a world the
+ * core accepts (cormp_world_check), or the planner falls back every cycle
+ * while STATUS counts no rejection. The lane bounds are the core's public
+ * constants (world.h). The others are literals in the core's validation
+ * (src/core/validate.c), mirrored here exactly until the core exports them;
+ * the adapter tests and the fuzz harnesses check the two agree. */
+#define MAX_EGO_SPEED_MPS 100.0
 #define MAX_EGO_LENGTH_M 30.0
 #define MAX_EGO_WIDTH_M 5.0
+#define MAX_EGO_HEADING_RAD 3.2
 #define MAX_EGO_ACCEL_MPS2 50.0
 #define MAX_LAT_OFFSET_M 20.0
 #define MAX_OBJ_LENGTH_M 50.0
 #define MAX_OBJ_WIDTH_M 10.0
 #define MAX_POS_STD_M 50.0
-#define MAX_COORD_M 1e4
+#define MAX_COORD_M 1e4 /* objects, lane ends, stop lines, crosswalks */
 #define MAX_OBJ_SPEED_MPS 150.0
-#define MAX_LANE_WIDTH_M 10.0
-#define MAX_LANE_OFFSET_M 1e3
-/* Beyond the core's checks: a lane narrower than this, or a centre line
- * bent beyond these coefficients, is no road (and overflows the planner's
- * path geometry: found by fuzzing). */
-#define MIN_LANE_WIDTH_M 0.5
-#define MAX_LANE_C1 10.0  /* slope */
-#define MAX_LANE_C2 1.0   /* 1/m: curvature 2 c2 */
-#define MAX_LANE_C3 1.0   /* 1/m^2 */
 
 static const char *const k_default_names[CORMP_N_CHANNELS] = {
     "CORMP_EGO", "CORMP_OBJECTS", "CORMP_ROAD", "CORMP_SIGNALS", "CORMP_ROUTE", "CORMP_COMMAND",
@@ -228,9 +221,10 @@ static int check_ego(const cormp_ego_msg_t *m)
     if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) {
         return CORMP_RX_NOT_FINITE;
     }
-    if (m->speed_mps < 0.0 || m->speed_mps > MAX_SPEED_MPS || m->length_m <= 0.0 || m->length_m > MAX_EGO_LENGTH_M ||
-        m->width_m <= 0.0 || m->width_m > MAX_EGO_WIDTH_M || m->heading_rad < -CORMP_PI || m->heading_rad > CORMP_PI ||
-        fabs(m->accel_mps2) > MAX_EGO_ACCEL_MPS2 || fabs(m->lat_offset_m) > MAX_LAT_OFFSET_M) {
+    if (m->speed_mps < 0.0 || m->speed_mps > MAX_EGO_SPEED_MPS || m->length_m <= 0.0 ||
+        m->length_m > MAX_EGO_LENGTH_M || m->width_m <= 0.0 || m->width_m > MAX_EGO_WIDTH_M ||
+        fabs(m->heading_rad) > MAX_EGO_HEADING_RAD || fabs(m->accel_mps2) > MAX_EGO_ACCEL_MPS2 ||
+        fabs(m->lat_offset_m) > MAX_LAT_OFFSET_M) {
         return CORMP_RX_RANGE;
     }
     return RX_OK;
@@ -286,11 +280,11 @@ static int check_lane(const cormp_lane_msg_t *l)
         l->restricted < 0 || l->restricted > 1) {
         return CORMP_RX_ENUM;
     }
-    if (l->width_m < MIN_LANE_WIDTH_M || l->width_m > MAX_LANE_WIDTH_M || fabs(l->c[1]) > MAX_LANE_C1 ||
-        fabs(l->c[2]) > MAX_LANE_C2 || fabs(l->c[3]) > MAX_LANE_C3 || l->speed_limit_mps <= 0.0 ||
-        l->speed_limit_mps > MAX_SPEED_MPS || !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > MAX_COORD_M ||
-        fabs(l->x_end_m) > MAX_COORD_M || fabs(l->c[0]) > MAX_LANE_OFFSET_M || l->rel_index < -CORMP_MAX_LANES ||
-        l->rel_index > CORMP_MAX_LANES) {
+    if (l->width_m < CORMP_LANE_WIDTH_MIN_M || l->width_m > CORMP_LANE_WIDTH_MAX_M ||
+        l->speed_limit_mps < CORMP_SPEED_LIMIT_MIN_MPS || l->speed_limit_mps > CORMP_SPEED_LIMIT_MAX_MPS ||
+        !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > MAX_COORD_M || fabs(l->x_end_m) > MAX_COORD_M ||
+        fabs(l->c[0]) > CORMP_LANE_C0_MAX || fabs(l->c[1]) > CORMP_LANE_C1_MAX || fabs(l->c[2]) > CORMP_LANE_C2_MAX ||
+        fabs(l->c[3]) > CORMP_LANE_C3_MAX || l->rel_index < -CORMP_MAX_LANES || l->rel_index > CORMP_MAX_LANES) {
         return CORMP_RX_RANGE;
     }
     return RX_OK;

@@ -381,6 +381,120 @@ static void test_values_out_of_range(void **state)
     assert_rejected_once(CORMP_CH_COMMAND, CORMP_RX_RANGE);
 }
 
+/* One bound of the core's world validation, checked on both sides of it
+ * through the adapter and through cormp_world_validate on the same field:
+ * the adapter must refuse exactly what the core refuses. */
+enum { K_EGO, K_OBJ, K_LANE, K_LIGHT, K_XWALK };
+typedef struct {
+    int kind;
+    size_t msg_off, world_off;
+    double value;
+    int ok;
+} bound_case_t;
+#define BC(kind, mt, wt, field, v, ok) {kind, offsetof(mt, field), offsetof(wt, field), v, ok}
+#define BE(f, v, ok) BC(K_EGO, cormp_ego_msg_t, cormp_ego_t, f, v, ok)
+#define BO(f, v, ok) BC(K_OBJ, cormp_object_msg_t, cormp_object_t, f, v, ok)
+#define BL(f, v, ok) BC(K_LANE, cormp_lane_msg_t, cormp_lane_t, f, v, ok)
+#define BS(f, v, ok) BC(K_LIGHT, cormp_light_msg_t, cormp_light_t, f, v, ok)
+#define BX(f, v, ok) BC(K_XWALK, cormp_crosswalk_msg_t, cormp_crosswalk_t, f, v, ok)
+
+static const bound_case_t k_bounds[] = {
+    BE(speed_mps, 100.0, 1), BE(speed_mps, 100.01, 0), BE(length_m, 30.0, 1), BE(length_m, 30.01, 0),
+    BE(width_m, 5.0, 1), BE(width_m, 5.01, 0), BE(heading_rad, 3.2, 1), BE(heading_rad, -3.21, 0),
+    BE(accel_mps2, -50.0, 1), BE(accel_mps2, 50.01, 0), BE(lat_offset_m, 20.0, 1), BE(lat_offset_m, -20.01, 0),
+    BO(length_m, 50.0, 1), BO(length_m, 50.01, 0), BO(width_m, 10.0, 1), BO(width_m, 10.01, 0),
+    BO(pos_std_m, 50.0, 1), BO(pos_std_m, 50.01, 0), BO(x_m, 1e4, 1), BO(x_m, -10000.1, 0),
+    BO(y_m, -1e4, 1), BO(y_m, 10000.1, 0), BO(vx_mps, -150.0, 1), BO(vx_mps, 150.01, 0),
+    BO(vy_mps, 150.0, 1), BO(vy_mps, -150.01, 0),
+    BL(width_m, CORMP_LANE_WIDTH_MIN_M, 1), BL(width_m, 0.999, 0), BL(width_m, CORMP_LANE_WIDTH_MAX_M, 1),
+    BL(width_m, 10.001, 0), BL(speed_limit_mps, CORMP_SPEED_LIMIT_MIN_MPS, 1), BL(speed_limit_mps, 0.99, 0),
+    BL(speed_limit_mps, 1.8e-312, 0), /* the fuzz input of F9 */
+    BL(speed_limit_mps, CORMP_SPEED_LIMIT_MAX_MPS, 1), BL(speed_limit_mps, 100.01, 0),
+    BL(c[0], CORMP_LANE_C0_MAX, 1), BL(c[0], -1000.1, 0), BL(c[1], -CORMP_LANE_C1_MAX, 1), BL(c[1], 1.001, 0),
+    BL(c[2], CORMP_LANE_C2_MAX, 1), BL(c[2], -0.0501, 0), BL(c[3], -CORMP_LANE_C3_MAX, 1), BL(c[3], 0.0101, 0),
+    BL(x_start_m, -1e4, 1), BL(x_start_m, -10000.1, 0), BL(x_end_m, 1e4, 1), BL(x_end_m, 10000.1, 0),
+    BS(stop_line_x_m, -1e4, 1), BS(stop_line_x_m, 10000.1, 0),
+    BX(x_near_m, -1e4, 1), BX(x_near_m, -10000.1, 0), BX(x_far_m, 1e4, 1), BX(x_far_m, 10000.1, 0),
+    BX(y_right_m, -1e4, 1), BX(y_right_m, -10000.1, 0), BX(y_left_m, 1e4, 1), BX(y_left_m, 10000.1, 0),
+};
+
+static void test_bounds_are_the_cores(void **state)
+{
+    static cormp_world_t w;
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof k_bounds / sizeof k_bounds[0]; i++) {
+        const bound_case_t *b = &k_bounds[i];
+        char *mf, *wf;
+        cormp_status_t st;
+        setup(NULL);
+        send_valid_scene(T0, 1);
+        testmsg_signals(&sig, T0, 1);
+        assert_int_equal(send_sig(T0), CORMP_OK);
+        assert_int_equal(cormp_adapter_build_world(&ad, T0, &w, NULL, NULL), CORMP_OK);
+        assert_int_equal(cormp_world_validate(&w), CORMP_OK);
+        /* the core on the world with the field changed */
+        switch (b->kind) {
+        case K_EGO:
+            wf = (char *)&w.ego;
+            break;
+        case K_OBJ:
+            wf = (char *)&w.obj[0];
+            break;
+        case K_LANE:
+            wf = (char *)&w.lane[0];
+            break;
+        case K_LIGHT:
+            wf = (char *)&w.light[0];
+            break;
+        default:
+            wf = (char *)&w.crosswalk[0];
+            break;
+        }
+        memcpy(wf + b->world_off, &b->value, sizeof b->value);
+        assert_int_equal(cormp_world_validate(&w), b->ok ? CORMP_OK : CORMP_ERR_RANGE);
+        /* the adapter on the message with the same field changed */
+        switch (b->kind) {
+        case K_EGO:
+            testmsg_ego(&ego, T0 + 1000, 2);
+            mf = (char *)&ego;
+            break;
+        case K_OBJ:
+            testmsg_objects(&objs, T0 + 1000, 2, 2);
+            mf = (char *)&objs.obj[0];
+            break;
+        case K_LANE:
+            testmsg_road(&road, T0 + 1000, 2);
+            mf = (char *)&road.lane[0];
+            break;
+        default:
+            testmsg_signals(&sig, T0 + 1000, 2);
+            mf = b->kind == K_LIGHT ? (char *)&sig.light[0] : (char *)&sig.crosswalk[0];
+            break;
+        }
+        memcpy(mf + b->msg_off, &b->value, sizeof b->value);
+        switch (b->kind) {
+        case K_EGO:
+            st = send_ego(T0 + 1000);
+            break;
+        case K_OBJ:
+            st = send_objs(T0 + 1000);
+            break;
+        case K_LANE:
+            st = send_road(T0 + 1000);
+            break;
+        default:
+            st = send_sig(T0 + 1000);
+            break;
+        }
+        assert_int_equal(st, b->ok ? CORMP_OK : CORMP_ERR_RANGE);
+        if (b->ok) {
+            assert_int_equal(cormp_adapter_build_world(&ad, T0 + 2000, &w, NULL, NULL), CORMP_OK);
+            assert_int_equal(cormp_world_validate(&w), CORMP_OK);
+        }
+    }
+}
+
 static void test_utime_must_increase(void **state)
 {
     (void)state;
@@ -807,6 +921,7 @@ int main(void)
         T(test_values_out_of_range),
         T(test_utime_must_increase),
         T(test_seq_must_increase_and_may_restart_after_stale),
+        T(test_bounds_are_the_cores),
         T(test_future_utime),
         T(test_non_positive_utime_refused),
         T(test_absurd_age_is_stale),
