@@ -212,6 +212,17 @@ CORMP_CHECK cormp_status_t cormp_set_params(cormp_ctx_t *ctx, const cormp_params
 /* Validate a world snapshot without planning. */
 CORMP_CHECK cormp_status_t cormp_world_validate(const cormp_world_t *w);
 
+/* The checks cormp_world_validate applies to one element of a snapshot
+ * (world.h lists them; NULL gives CORMP_ERR_NULL): CORMP_OK, or
+ * CORMP_ERR_NOT_FINITE, CORMP_ERR_ENUM, CORMP_ERR_RANGE. What needs the whole
+ * snapshot (counts, unique ids, one ego lane, the route) is left to
+ * cormp_world_validate. */
+CORMP_CHECK cormp_status_t cormp_ego_check(const cormp_ego_t *e);
+CORMP_CHECK cormp_status_t cormp_object_check(const cormp_object_t *o);
+CORMP_CHECK cormp_status_t cormp_lane_check(const cormp_lane_t *l);
+CORMP_CHECK cormp_status_t cormp_light_check(const cormp_light_t *l);
+CORMP_CHECK cormp_status_t cormp_crosswalk_check(const cormp_crosswalk_t *c);
+
 /*
  * Run one planning cycle: scenario recognition, identification, evaluation,
  * decision. now_us must be strictly greater than the previous call's.

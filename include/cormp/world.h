@@ -35,6 +35,23 @@
 #define CORMP_LANE_C1_MAX 1.0   /* -, slope of the centre line */
 #define CORMP_LANE_C2_MAX 0.05  /* 1/m */
 #define CORMP_LANE_C3_MAX 0.01  /* 1/m^2 */
+#define CORMP_COORD_MAX_M 1e4   /* m, largest |x| or |y| of anything in the ego frame (lane span,
+                                   object, stop line, crosswalk) */
+
+/* Plausibility bounds of the ego state (cormp_ego_check, CORMP_ERR_RANGE). */
+#define CORMP_EGO_SPEED_MAX_MPS 100.0   /* m/s, 0 <= speed_mps <= this */
+#define CORMP_EGO_LENGTH_MAX_M 30.0     /* m, 0 < length_m <= this */
+#define CORMP_EGO_WIDTH_MAX_M 5.0       /* m, 0 < width_m <= this */
+#define CORMP_EGO_ACCEL_MAX_MPS2 50.0   /* m/s^2, |accel_mps2| <= this */
+#define CORMP_EGO_LAT_OFFSET_MAX_M 20.0 /* m, |lat_offset_m| <= this */
+#define CORMP_EGO_HEADING_MAX_RAD 3.2   /* rad, |heading_rad| <= this (pi plus rounding) */
+
+/* Plausibility bounds of a perceived object (cormp_object_check, CORMP_ERR_RANGE);
+ * also |x_m|, |y_m| <= CORMP_COORD_MAX_M and exist_prob in [0, 1]. */
+#define CORMP_OBJ_LENGTH_MAX_M 50.0     /* m, 0 < length_m <= this */
+#define CORMP_OBJ_WIDTH_MAX_M 10.0      /* m, 0 < width_m <= this */
+#define CORMP_OBJ_POS_STD_MAX_M 50.0    /* m, 0 <= pos_std_m <= this */
+#define CORMP_OBJ_SPEED_MAX_MPS 150.0   /* m/s, |vx_mps|, |vy_mps| <= this */
 
 /* Class of a perceived object. */
 typedef enum {
@@ -154,19 +171,24 @@ typedef struct {
  *   CORMP_ERR_ENUM       cls, mark_left/right, lane type, light state out of their enums;
  *                        restricted or route.valid not 0/1
  *   CORMP_ERR_RANGE      ego: 0 <= speed <= 100 m/s, 0 < length <= 30 m, 0 < width <= 5 m,
- *                        |heading| <= 3.2 rad, |accel| <= 50 m/s^2, |lat_offset| <= 20 m;
+ *                        |heading| <= 3.2 rad, |accel| <= 50 m/s^2, |lat_offset| <= 20 m
+ *                        (the CORMP_EGO_* bounds above);
  *                        object: 0 < length <= 50 m, 0 < width <= 10 m, exist_prob in [0, 1],
- *                        0 <= pos_std <= 50 m, |x|, |y| <= 1e4 m, |vx|, |vy| <= 150 m/s;
+ *                        0 <= pos_std <= 50 m, |x|, |y| <= 1e4 m, |vx|, |vy| <= 150 m/s
+ *                        (CORMP_OBJ_*, CORMP_COORD_MAX_M);
  *                        lane: 1 <= width <= 10 m, 1 <= speed_limit <= 100 m/s, x_start < x_end,
  *                        |x_start|, |x_end| <= 1e4 m, |c[0]| <= 1e3 m, |c[1]| <= 1 (45 deg),
  *                        |c[2]| <= 0.05 1/m (curvature radius >= 10 m), |c[3]| <= 0.01 1/m^2,
- *                        |rel_index| <= CORMP_MAX_LANES (the CORMP_LANE_* bounds below);
+ *                        |rel_index| <= CORMP_MAX_LANES (the CORMP_LANE_* bounds above);
  *                        light: |stop_line_x| <= 1e4 m; crosswalk: x_near < x_far, y_right < y_left,
- *                        all within 1e4 m; route (when valid): dist_to_required >= 0,
+ *                        all within 1e4 m (CORMP_COORD_MAX_M); route (when valid): dist_to_required >= 0,
  *                        |ap_lane_rel| <= CORMP_MAX_LANES
  *   CORMP_ERR_DUPLICATE  two objects with one id, two lanes with one id or one rel_index
  *   CORMP_ERR_NO_EGO_LANE not exactly one lane with rel_index 0
  * A light whose lane_id names no lane is accepted and ignored.
+ * The per-element checks cormp_ego_check(), cormp_object_check(),
+ * cormp_lane_check(), cormp_light_check() and cormp_crosswalk_check() (plan.h)
+ * apply exactly these rules to one element (no counts, ids or ego lane).
  */
 
 /* Clear a snapshot to all zeros: no objects, no lanes. Not plannable as is:

@@ -22,8 +22,11 @@ void cormp_world_clear(cormp_world_t *w)
         }                              \
     } while (0)
 
-static cormp_status_t check_ego(const cormp_ego_t *e)
+cormp_status_t cormp_ego_check(const cormp_ego_t *e)
 {
+    if (e == NULL) {
+        return CORMP_ERR_NULL;
+    }
     FIN(e->speed_mps);
     FIN(e->accel_mps2);
     FIN(e->yaw_rate_rps);
@@ -31,16 +34,20 @@ static cormp_status_t check_ego(const cormp_ego_t *e)
     FIN(e->heading_rad);
     FIN(e->length_m);
     FIN(e->width_m);
-    if (e->speed_mps < 0.0 || e->speed_mps > 100.0 || e->length_m <= 0.0 || e->width_m <= 0.0 ||
-        e->length_m > 30.0 || e->width_m > 5.0 || fabs(e->heading_rad) > 3.2 || fabs(e->accel_mps2) > 50.0 ||
-        fabs(e->lat_offset_m) > 20.0) {
+    if (e->speed_mps < 0.0 || e->speed_mps > CORMP_EGO_SPEED_MAX_MPS || e->length_m <= 0.0 || e->width_m <= 0.0 ||
+        e->length_m > CORMP_EGO_LENGTH_MAX_M || e->width_m > CORMP_EGO_WIDTH_MAX_M ||
+        fabs(e->heading_rad) > CORMP_EGO_HEADING_MAX_RAD || fabs(e->accel_mps2) > CORMP_EGO_ACCEL_MAX_MPS2 ||
+        fabs(e->lat_offset_m) > CORMP_EGO_LAT_OFFSET_MAX_M) {
         return CORMP_ERR_RANGE;
     }
     return CORMP_OK;
 }
 
-static cormp_status_t check_object(const cormp_object_t *o)
+cormp_status_t cormp_object_check(const cormp_object_t *o)
 {
+    if (o == NULL) {
+        return CORMP_ERR_NULL;
+    }
     FIN(o->x_m);
     FIN(o->y_m);
     FIN(o->heading_rad);
@@ -53,17 +60,22 @@ static cormp_status_t check_object(const cormp_object_t *o)
     if (o->cls >= CORMP_CLASS_COUNT) {
         return CORMP_ERR_ENUM;
     }
-    if (o->length_m <= 0.0 || o->width_m <= 0.0 || o->length_m > 50.0 || o->width_m > 10.0 ||
-        o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 || o->pos_std_m > 50.0 ||
-        fabs(o->x_m) > 1e4 || fabs(o->y_m) > 1e4 || fabs(o->vx_mps) > 150.0 || fabs(o->vy_mps) > 150.0) {
+    if (o->length_m <= 0.0 || o->width_m <= 0.0 || o->length_m > CORMP_OBJ_LENGTH_MAX_M ||
+        o->width_m > CORMP_OBJ_WIDTH_MAX_M || o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 ||
+        o->pos_std_m > CORMP_OBJ_POS_STD_MAX_M || fabs(o->x_m) > CORMP_COORD_MAX_M ||
+        fabs(o->y_m) > CORMP_COORD_MAX_M || fabs(o->vx_mps) > CORMP_OBJ_SPEED_MAX_MPS ||
+        fabs(o->vy_mps) > CORMP_OBJ_SPEED_MAX_MPS) {
         return CORMP_ERR_RANGE;
     }
     return CORMP_OK;
 }
 
-static cormp_status_t check_lane(const cormp_lane_t *l)
+cormp_status_t cormp_lane_check(const cormp_lane_t *l)
 {
     int i;
+    if (l == NULL) {
+        return CORMP_ERR_NULL;
+    }
     for (i = 0; i < 4; i++) {
         FIN(l->c[i]);
     }
@@ -81,9 +93,42 @@ static cormp_status_t check_lane(const cormp_lane_t *l)
      * values overflow the polynomials over the horizon (NaN, Inf) */
     if (l->width_m < CORMP_LANE_WIDTH_MIN_M || l->width_m > CORMP_LANE_WIDTH_MAX_M ||
         l->speed_limit_mps < CORMP_SPEED_LIMIT_MIN_MPS || l->speed_limit_mps > CORMP_SPEED_LIMIT_MAX_MPS ||
-        !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > 1e4 || fabs(l->x_end_m) > 1e4 ||
+        !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > CORMP_COORD_MAX_M ||
+        fabs(l->x_end_m) > CORMP_COORD_MAX_M ||
         fabs(l->c[0]) > CORMP_LANE_C0_MAX || fabs(l->c[1]) > CORMP_LANE_C1_MAX || fabs(l->c[2]) > CORMP_LANE_C2_MAX ||
-        fabs(l->c[3]) > CORMP_LANE_C3_MAX) {
+        fabs(l->c[3]) > CORMP_LANE_C3_MAX || l->rel_index < -CORMP_MAX_LANES || l->rel_index > CORMP_MAX_LANES) {
+        return CORMP_ERR_RANGE;
+    }
+    return CORMP_OK;
+}
+
+cormp_status_t cormp_light_check(const cormp_light_t *l)
+{
+    if (l == NULL) {
+        return CORMP_ERR_NULL;
+    }
+    FIN(l->stop_line_x_m);
+    if (l->state >= CORMP_LIGHT_COUNT) {
+        return CORMP_ERR_ENUM;
+    }
+    if (fabs(l->stop_line_x_m) > CORMP_COORD_MAX_M) {
+        return CORMP_ERR_RANGE;
+    }
+    return CORMP_OK;
+}
+
+cormp_status_t cormp_crosswalk_check(const cormp_crosswalk_t *c)
+{
+    if (c == NULL) {
+        return CORMP_ERR_NULL;
+    }
+    FIN(c->x_near_m);
+    FIN(c->x_far_m);
+    FIN(c->y_right_m);
+    FIN(c->y_left_m);
+    if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m) || fabs(c->x_near_m) > CORMP_COORD_MAX_M ||
+        fabs(c->x_far_m) > CORMP_COORD_MAX_M || fabs(c->y_right_m) > CORMP_COORD_MAX_M ||
+        fabs(c->y_left_m) > CORMP_COORD_MAX_M) {
         return CORMP_ERR_RANGE;
     }
     return CORMP_OK;
@@ -126,13 +171,13 @@ cormp_status_t cormp_world_check(const cormp_world_t *w)
         w->n_crosswalk > CORMP_MAX_CROSSWALKS) {
         return CORMP_ERR_CAPACITY;
     }
-    st = check_ego(&w->ego);
+    st = cormp_ego_check(&w->ego);
     if (st != CORMP_OK) {
         return st;
     }
     memset(id_used, 0, sizeof id_used);
     for (i = 0; i < (int)w->n_obj; i++) {
-        st = check_object(&w->obj[i]);
+        st = cormp_object_check(&w->obj[i]);
         if (st != CORMP_OK) {
             return st;
         }
@@ -141,12 +186,9 @@ cormp_status_t cormp_world_check(const cormp_world_t *w)
         }
     }
     for (i = 0; i < (int)w->n_lane; i++) {
-        st = check_lane(&w->lane[i]);
+        st = cormp_lane_check(&w->lane[i]);
         if (st != CORMP_OK) {
             return st;
-        }
-        if (w->lane[i].rel_index < -CORMP_MAX_LANES || w->lane[i].rel_index > CORMP_MAX_LANES) {
-            return CORMP_ERR_RANGE;
         }
         for (j = 0; j < i; j++) {
             if (w->lane[j].id == w->lane[i].id || w->lane[j].rel_index == w->lane[i].rel_index) {
@@ -161,24 +203,15 @@ cormp_status_t cormp_world_check(const cormp_world_t *w)
         return CORMP_ERR_NO_EGO_LANE;
     }
     for (i = 0; i < (int)w->n_light; i++) {
-        const cormp_light_t *l = &w->light[i];
-        FIN(l->stop_line_x_m);
-        if (l->state >= CORMP_LIGHT_COUNT) {
-            return CORMP_ERR_ENUM;
-        }
-        if (fabs(l->stop_line_x_m) > 1e4) {
-            return CORMP_ERR_RANGE;
+        st = cormp_light_check(&w->light[i]);
+        if (st != CORMP_OK) {
+            return st;
         }
     }
     for (i = 0; i < (int)w->n_crosswalk; i++) {
-        const cormp_crosswalk_t *c = &w->crosswalk[i];
-        FIN(c->x_near_m);
-        FIN(c->x_far_m);
-        FIN(c->y_right_m);
-        FIN(c->y_left_m);
-        if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m) || fabs(c->x_near_m) > 1e4 ||
-            fabs(c->x_far_m) > 1e4 || fabs(c->y_right_m) > 1e4 || fabs(c->y_left_m) > 1e4) {
-            return CORMP_ERR_RANGE;
+        st = cormp_crosswalk_check(&w->crosswalk[i]);
+        if (st != CORMP_OK) {
+            return st;
         }
     }
     if (w->route.valid > 1) {

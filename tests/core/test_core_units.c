@@ -1135,6 +1135,210 @@ static void names_are_stable_and_never_null(void **state)
     assert_string_equal(cormp_status_str(CORMP_OK), "ok");
 }
 
+/* ---- per-element checks: each bound accepted at its public constant,
+ * refused just beyond it, and the same verdict from cormp_world_validate ---- */
+
+static cormp_ego_t good_ego(void)
+{
+    cormp_ego_t e;
+    memset(&e, 0, sizeof e);
+    e.speed_mps = 15.0;
+    e.length_m = 4.6;
+    e.width_m = 1.9;
+    return e;
+}
+
+static void ego_check_accepts_each_bound_and_refuses_just_beyond(void **state)
+{
+    cormp_ego_t e;
+    (void)state;
+    e = good_ego();
+    assert_int_equal(cormp_ego_check(&e), CORMP_OK);
+#define EGO_EDGE(field, at, beyond)                                \
+    e = good_ego();                                                \
+    e.field = (at);                                                \
+    assert_int_equal(cormp_ego_check(&e), CORMP_OK);               \
+    e.field = (beyond);                                            \
+    assert_int_equal(cormp_ego_check(&e), CORMP_ERR_RANGE);
+    EGO_EDGE(speed_mps, CORMP_EGO_SPEED_MAX_MPS, CORMP_EGO_SPEED_MAX_MPS + 0.01)
+    EGO_EDGE(speed_mps, 0.0, -0.01)
+    EGO_EDGE(length_m, CORMP_EGO_LENGTH_MAX_M, CORMP_EGO_LENGTH_MAX_M + 0.01)
+    EGO_EDGE(length_m, 0.01, 0.0)
+    EGO_EDGE(width_m, CORMP_EGO_WIDTH_MAX_M, CORMP_EGO_WIDTH_MAX_M + 0.01)
+    EGO_EDGE(width_m, 0.01, 0.0)
+    EGO_EDGE(accel_mps2, -CORMP_EGO_ACCEL_MAX_MPS2, -CORMP_EGO_ACCEL_MAX_MPS2 - 0.01)
+    EGO_EDGE(accel_mps2, CORMP_EGO_ACCEL_MAX_MPS2, CORMP_EGO_ACCEL_MAX_MPS2 + 0.01)
+    EGO_EDGE(lat_offset_m, CORMP_EGO_LAT_OFFSET_MAX_M, CORMP_EGO_LAT_OFFSET_MAX_M + 0.01)
+    EGO_EDGE(lat_offset_m, -CORMP_EGO_LAT_OFFSET_MAX_M, -CORMP_EGO_LAT_OFFSET_MAX_M - 0.01)
+    EGO_EDGE(heading_rad, CORMP_EGO_HEADING_MAX_RAD, CORMP_EGO_HEADING_MAX_RAD + 0.01)
+    EGO_EDGE(heading_rad, -CORMP_EGO_HEADING_MAX_RAD, -CORMP_EGO_HEADING_MAX_RAD - 0.01)
+#undef EGO_EDGE
+    e = good_ego();
+    e.yaw_rate_rps = NAN;
+    assert_int_equal(cormp_ego_check(&e), CORMP_ERR_NOT_FINITE);
+    e = good_ego();
+    e.speed_mps = INFINITY;
+    assert_int_equal(cormp_ego_check(&e), CORMP_ERR_NOT_FINITE);
+    assert_int_equal(cormp_ego_check(NULL), CORMP_ERR_NULL);
+    /* the world check uses the same rule */
+    road(2, 0);
+    w.ego.speed_mps = CORMP_EGO_SPEED_MAX_MPS + 0.01;
+    assert_int_equal(cormp_world_validate(&w), CORMP_ERR_RANGE);
+    w.ego.speed_mps = CORMP_EGO_SPEED_MAX_MPS;
+    assert_int_equal(cormp_world_validate(&w), CORMP_OK);
+}
+
+static cormp_object_t good_obj(void)
+{
+    cormp_object_t o;
+    memset(&o, 0, sizeof o);
+    o.id = 7;
+    o.cls = CORMP_CLASS_CAR;
+    o.x_m = 30.0;
+    o.vx_mps = 10.0;
+    o.length_m = 4.5;
+    o.width_m = 1.8;
+    o.exist_prob = 1.0;
+    o.pos_std_m = 0.2;
+    return o;
+}
+
+static void object_check_accepts_each_bound_and_refuses_just_beyond(void **state)
+{
+    cormp_object_t o;
+    (void)state;
+    o = good_obj();
+    assert_int_equal(cormp_object_check(&o), CORMP_OK);
+#define OBJ_EDGE(field, at, beyond)                                \
+    o = good_obj();                                                \
+    o.field = (at);                                                \
+    assert_int_equal(cormp_object_check(&o), CORMP_OK);            \
+    o.field = (beyond);                                            \
+    assert_int_equal(cormp_object_check(&o), CORMP_ERR_RANGE);
+    OBJ_EDGE(length_m, CORMP_OBJ_LENGTH_MAX_M, CORMP_OBJ_LENGTH_MAX_M + 0.01)
+    OBJ_EDGE(length_m, 0.01, 0.0)
+    OBJ_EDGE(width_m, CORMP_OBJ_WIDTH_MAX_M, CORMP_OBJ_WIDTH_MAX_M + 0.01)
+    OBJ_EDGE(width_m, 0.01, 0.0)
+    OBJ_EDGE(pos_std_m, CORMP_OBJ_POS_STD_MAX_M, CORMP_OBJ_POS_STD_MAX_M + 0.01)
+    OBJ_EDGE(pos_std_m, 0.0, -0.01)
+    OBJ_EDGE(exist_prob, 0.0, -0.01)
+    OBJ_EDGE(exist_prob, 1.0, 1.01)
+    OBJ_EDGE(x_m, CORMP_COORD_MAX_M, CORMP_COORD_MAX_M + 1.0)
+    OBJ_EDGE(x_m, -CORMP_COORD_MAX_M, -CORMP_COORD_MAX_M - 1.0)
+    OBJ_EDGE(y_m, CORMP_COORD_MAX_M, CORMP_COORD_MAX_M + 1.0)
+    OBJ_EDGE(vx_mps, CORMP_OBJ_SPEED_MAX_MPS, CORMP_OBJ_SPEED_MAX_MPS + 0.01)
+    OBJ_EDGE(vx_mps, -CORMP_OBJ_SPEED_MAX_MPS, -CORMP_OBJ_SPEED_MAX_MPS - 0.01)
+    OBJ_EDGE(vy_mps, CORMP_OBJ_SPEED_MAX_MPS, CORMP_OBJ_SPEED_MAX_MPS + 0.01)
+#undef OBJ_EDGE
+    o = good_obj();
+    o.cls = CORMP_CLASS_COUNT;
+    assert_int_equal(cormp_object_check(&o), CORMP_ERR_ENUM);
+    o = good_obj();
+    o.heading_rad = NAN;
+    assert_int_equal(cormp_object_check(&o), CORMP_ERR_NOT_FINITE);
+    assert_int_equal(cormp_object_check(NULL), CORMP_ERR_NULL);
+    road(2, 0);
+    w.obj[0] = good_obj();
+    w.n_obj = 1;
+    assert_int_equal(cormp_world_validate(&w), CORMP_OK);
+    w.obj[0].width_m = CORMP_OBJ_WIDTH_MAX_M + 0.01;
+    assert_int_equal(cormp_world_validate(&w), CORMP_ERR_RANGE);
+}
+
+static void lane_check_accepts_each_bound_and_refuses_just_beyond(void **state)
+{
+    cormp_lane_t l;
+    (void)state;
+    road(1, 0);
+    assert_int_equal(cormp_lane_check(&w.lane[0]), CORMP_OK);
+#define LANE_EDGE(field, at, beyond)                               \
+    l = w.lane[0];                                                 \
+    l.field = (at);                                                \
+    assert_int_equal(cormp_lane_check(&l), CORMP_OK);              \
+    l.field = (beyond);                                            \
+    assert_int_equal(cormp_lane_check(&l), CORMP_ERR_RANGE);
+    LANE_EDGE(width_m, CORMP_LANE_WIDTH_MIN_M, CORMP_LANE_WIDTH_MIN_M - 0.01)
+    LANE_EDGE(width_m, CORMP_LANE_WIDTH_MAX_M, CORMP_LANE_WIDTH_MAX_M + 0.01)
+    LANE_EDGE(speed_limit_mps, CORMP_SPEED_LIMIT_MIN_MPS, CORMP_SPEED_LIMIT_MIN_MPS - 0.01)
+    LANE_EDGE(speed_limit_mps, CORMP_SPEED_LIMIT_MAX_MPS, CORMP_SPEED_LIMIT_MAX_MPS + 0.01)
+    LANE_EDGE(c[0], CORMP_LANE_C0_MAX, CORMP_LANE_C0_MAX * 1.001)
+    LANE_EDGE(c[1], -CORMP_LANE_C1_MAX, -CORMP_LANE_C1_MAX * 1.001)
+    LANE_EDGE(c[2], CORMP_LANE_C2_MAX, CORMP_LANE_C2_MAX * 1.001)
+    LANE_EDGE(c[3], -CORMP_LANE_C3_MAX, -CORMP_LANE_C3_MAX * 1.001)
+    LANE_EDGE(x_end_m, CORMP_COORD_MAX_M, CORMP_COORD_MAX_M + 1.0)
+    LANE_EDGE(x_start_m, -CORMP_COORD_MAX_M, -CORMP_COORD_MAX_M - 1.0)
+    LANE_EDGE(x_end_m, w.lane[0].x_start_m + 0.01, w.lane[0].x_start_m)
+    LANE_EDGE(rel_index, CORMP_MAX_LANES, CORMP_MAX_LANES + 1)
+    LANE_EDGE(rel_index, -CORMP_MAX_LANES, -CORMP_MAX_LANES - 1)
+#undef LANE_EDGE
+    l = w.lane[0];
+    l.mark_left = CORMP_MARK_COUNT;
+    assert_int_equal(cormp_lane_check(&l), CORMP_ERR_ENUM);
+    l = w.lane[0];
+    l.type = CORMP_LANE_TYPE_COUNT;
+    assert_int_equal(cormp_lane_check(&l), CORMP_ERR_ENUM);
+    l = w.lane[0];
+    l.restricted = 2;
+    assert_int_equal(cormp_lane_check(&l), CORMP_ERR_ENUM);
+    l = w.lane[0];
+    l.c[2] = NAN;
+    assert_int_equal(cormp_lane_check(&l), CORMP_ERR_NOT_FINITE);
+    assert_int_equal(cormp_lane_check(NULL), CORMP_ERR_NULL);
+}
+
+static void light_check_accepts_its_bound_and_refuses_beyond_or_bad_state(void **state)
+{
+    cormp_light_t l;
+    (void)state;
+    memset(&l, 0, sizeof l);
+    l.lane_id = 200;
+    l.state = CORMP_LIGHT_RED;
+    l.stop_line_x_m = CORMP_COORD_MAX_M;
+    assert_int_equal(cormp_light_check(&l), CORMP_OK);
+    l.stop_line_x_m = -CORMP_COORD_MAX_M - 1.0;
+    assert_int_equal(cormp_light_check(&l), CORMP_ERR_RANGE);
+    l.stop_line_x_m = 40.0;
+    l.state = CORMP_LIGHT_COUNT;
+    assert_int_equal(cormp_light_check(&l), CORMP_ERR_ENUM);
+    l.state = CORMP_LIGHT_GREEN;
+    l.stop_line_x_m = INFINITY;
+    assert_int_equal(cormp_light_check(&l), CORMP_ERR_NOT_FINITE);
+    assert_int_equal(cormp_light_check(NULL), CORMP_ERR_NULL);
+    road(1, 0);
+    l.stop_line_x_m = CORMP_COORD_MAX_M + 1.0;
+    w.light[0] = l;
+    w.n_light = 1;
+    assert_int_equal(cormp_world_validate(&w), CORMP_ERR_RANGE);
+}
+
+static void crosswalk_check_wants_ordered_spans_within_the_coordinate_bound(void **state)
+{
+    cormp_crosswalk_t c = {30.0, 34.0, -5.0, 5.0};
+    (void)state;
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_OK);
+    c.x_far_m = CORMP_COORD_MAX_M;
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_OK);
+    c.x_far_m = CORMP_COORD_MAX_M + 1.0;
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_ERR_RANGE);
+    c.x_far_m = 30.0; /* x_near < x_far needed */
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_ERR_RANGE);
+    c.x_far_m = 34.0;
+    c.y_left_m = -5.0; /* y_right < y_left needed */
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_ERR_RANGE);
+    c.y_left_m = 5.0;
+    c.y_right_m = -CORMP_COORD_MAX_M - 1.0;
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_ERR_RANGE);
+    c.y_right_m = NAN;
+    assert_int_equal(cormp_crosswalk_check(&c), CORMP_ERR_NOT_FINITE);
+    assert_int_equal(cormp_crosswalk_check(NULL), CORMP_ERR_NULL);
+    road(1, 0);
+    c.y_right_m = -5.0;
+    c.x_near_m = 40.0; /* beyond x_far */
+    w.crosswalk[0] = c;
+    w.n_crosswalk = 1;
+    assert_int_equal(cormp_world_validate(&w), CORMP_ERR_RANGE);
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup(f, setup)
@@ -1193,6 +1397,11 @@ int main(void)
         T(null_arguments_are_refused),
         T(stale_input_fallback_from_the_daemon_counts_as_a_cycle),
         T(names_are_stable_and_never_null),
+        T(ego_check_accepts_each_bound_and_refuses_just_beyond),
+        T(object_check_accepts_each_bound_and_refuses_just_beyond),
+        T(lane_check_accepts_each_bound_and_refuses_just_beyond),
+        T(light_check_accepts_its_bound_and_refuses_beyond_or_bad_state),
+        T(crosswalk_check_wants_ordered_spans_within_the_coordinate_bound),
     };
 #undef T
     if (getenv("CORMP_TEST_FILTER") != NULL) {
