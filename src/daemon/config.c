@@ -159,14 +159,20 @@ void cormpd_config_default(cormpd_config_t *c)
     cormp_params_default(&c->params);
 }
 
+/* printf-like: the compiler checks every caller's format against its
+ * arguments (and the format passed on to vsnprintf is no longer a
+ * non-literal to -Wformat-nonliteral). */
+static cormp_status_t fail(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
 static cormp_status_t fail(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;
+    va_start(ap, fmt);
     if (err != NULL && errlen > 0) {
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
+        /* a diagnostic cut at errlen still says what is wrong */
+        (void)vsnprintf(err, errlen, fmt, ap);
     }
+    va_end(ap);
     return CORMP_ERR_CONFIG;
 }
 

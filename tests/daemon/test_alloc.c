@@ -165,7 +165,7 @@ static void test_cycles_do_not_allocate(void **state)
         pub(CORMP_CH_ROAD, testmsg_encode_road(&road, buf));
         testmsg_objects(&objs, t - 5000, i + 1, 8 + i % 8);
         if (i % 10 == 5) {
-            objs.obj[3].x_m = NAN; /* rejected: a fallback cycle */
+            objs.obj[3].x_m = (double)NAN; /* rejected: a fallback cycle */
         }
         pub(CORMP_CH_OBJECTS, testmsg_encode_objects(&objs, buf));
         if (i % 25 == 0) {

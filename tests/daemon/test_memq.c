@@ -241,7 +241,7 @@ static void test_invalid_objects_fallback_and_counted(void **state)
     assert_int_equal(m->fallback, CORMP_FB_NONE);
     t += PERIOD;
     testmsg_objects(&objs, t - 5000, 2, 2);
-    objs.obj[1].x_m = NAN;
+    objs.obj[1].x_m = (double)NAN;
     pub(CORMP_CH_OBJECTS, testmsg_encode_objects(&objs, buf));
     m = tick(t);
     assert_int_equal(m->fallback, CORMP_FB_INVALID_INPUT);

@@ -264,28 +264,28 @@ static void test_not_finite(void **state)
 {
     (void)state;
     testmsg_ego(&ego, T0, 1);
-    ego.speed_mps = NAN;
+    ego.speed_mps = (double)NAN;
     assert_int_equal(send_ego(T0), CORMP_ERR_NOT_FINITE);
     assert_rejected_once(CORMP_CH_EGO, CORMP_RX_NOT_FINITE);
 
     testmsg_objects(&objs, T0, 1, 3);
-    objs.obj[2].vy_mps = INFINITY;
+    objs.obj[2].vy_mps = (double)INFINITY;
     assert_int_equal(send_objs(T0), CORMP_ERR_NOT_FINITE);
     assert_rejected_once(CORMP_CH_OBJECTS, CORMP_RX_NOT_FINITE);
 
     /* a NaN beyond n_obj is not looked at */
     testmsg_objects(&objs, T0, 1, 3);
-    objs.obj[10].x_m = NAN;
+    objs.obj[10].x_m = (double)NAN;
     assert_int_equal(send_objs(T0), CORMP_OK);
 
     testmsg_road(&road, T0, 1);
-    road.lane[1].c[3] = -INFINITY;
+    road.lane[1].c[3] = -(double)INFINITY;
     assert_int_equal(send_road(T0), CORMP_ERR_NOT_FINITE);
     testmsg_route(&route, T0, 1);
-    route.dist_to_required_m = NAN;
+    route.dist_to_required_m = (double)NAN;
     assert_int_equal(send_route(T0), CORMP_ERR_NOT_FINITE);
     testmsg_signals(&sig, T0, 1);
-    sig.light[0].stop_line_x_m = NAN;
+    sig.light[0].stop_line_x_m = (double)NAN;
     assert_int_equal(send_sig(T0), CORMP_ERR_NOT_FINITE);
 }
 
@@ -648,7 +648,7 @@ static void test_rejected_message_keeps_latest_but_blocks_planning(void **state)
     (void)state;
     send_valid_scene(T0, 1);
     testmsg_objects(&objs, T0 + 50000, 2, 3);
-    objs.obj[0].exist_prob = NAN;
+    objs.obj[0].exist_prob = (double)NAN;
     assert_int_equal(send_objs(T0 + 50000), CORMP_ERR_NOT_FINITE);
     st = cormp_adapter_build_world(&ad, T0 + 60000, &world, &mask, NULL);
     assert_int_equal(st, CORMP_ERR_NOT_FINITE);
