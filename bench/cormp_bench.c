@@ -20,6 +20,7 @@
  * --scene both are run.
  */
 #define _GNU_SOURCE
+#include <errno.h>
 #include <math.h>
 #include <sched.h>
 #include <stdint.h>
@@ -234,18 +235,44 @@ static void usage(void)
          "CORMP_BENCH_EXPLAIN=1 prints the explanation of the first fallback cycles to stderr.");
 }
 
+/* A whole-number option value in [lo, hi], or -1 with a message. */
+static int int_arg(const char *name, const char *text, long lo, long hi)
+{
+    char *end = NULL;
+    long v;
+    errno = 0;
+    v = strtol(text, &end, 10);
+    if (errno != 0 || end == text || *end != '\0' || v < lo || v > hi) {
+        fprintf(stderr, "cormp-bench: %s wants a whole number in [%ld, %ld], not '%s'\n", name, lo, hi, text);
+        return -1;
+    }
+    return (int)v;
+}
+
 int main(int argc, char **argv)
 {
     int cycles = 5000, warmup = 100, objects = 0, i, cpu = -1, scene = -1, sc;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--cycles") == 0 && i + 1 < argc) {
-            cycles = atoi(argv[++i]);
+            cycles = int_arg("--cycles", argv[++i], 1, MAX_CYCLES);
+            if (cycles < 0) {
+                return 2;
+            }
         } else if (strcmp(argv[i], "--objects") == 0 && i + 1 < argc) {
-            objects = atoi(argv[++i]);
+            objects = int_arg("--objects", argv[++i], 0, CORMP_MAX_OBJECTS);
+            if (objects < 0) {
+                return 2;
+            }
         } else if (strcmp(argv[i], "--warmup") == 0 && i + 1 < argc) {
-            warmup = atoi(argv[++i]);
+            warmup = int_arg("--warmup", argv[++i], 0, 10000000);
+            if (warmup < 0) {
+                return 2;
+            }
         } else if (strcmp(argv[i], "--cpu") == 0 && i + 1 < argc) {
-            cpu = atoi(argv[++i]);
+            cpu = int_arg("--cpu", argv[++i], 0, 4095);
+            if (cpu < 0) {
+                return 2;
+            }
         } else if (strcmp(argv[i], "--scene") == 0 && i + 1 < argc) {
             i++;
             if (strcmp(argv[i], "treadmill") == 0) {

@@ -166,7 +166,8 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
         double a0 = c[0], a1 = 3.0 * (c[1] - c[0]), a2 = 3.0 * (c[0] - 2.0 * c[1] + c[2]);
         double a3 = c[3] - c[0] + 3.0 * (c[1] - c[2]);
         double inv = 1.0 / (double)(n - 1);
-        double ylo = o->y_m, yhi = o->y_m;
+        double ylo = o->y_m;
+        double yhi = ylo;
         for (k = 0; k < n; k++) { /* no dependence between samples: vectorised */
             double u = (double)k * inv;
             pr->x[k] = o->x_m + D * u;

@@ -163,6 +163,8 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
             ctx->last_lateral_us = now_us;
             ctx->has_lateral = 1;
             ctx->n_lc_expired++;
+        } else {
+            /* neither progress nor timeout: the watch goes on */
         }
     }
     if (ctx->lat_mode == CORMP_LAT_CHANGING) {
@@ -200,6 +202,8 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
         } else {
             lat->committed = CORMP_M_KLS;
         }
+    } else {
+        /* CORMP_LAT_KEEP: nothing is held */
     }
     lat->t_lat_s = ctx->params.lc_duration_s;
     if (ctx->lat_mode == CORMP_LAT_CHANGING) {
@@ -280,8 +284,12 @@ cormp_status_t cormp_step(cormp_ctx_t *ctx, const cormp_world_t *world, int64_t 
     }
     if (world != NULL) {
         out->world_utime_us = world->utime_us;
+    } else if (st == CORMP_OK) {
+        st = CORMP_ERR_NULL; /* not reached: the world check refuses NULL */
+    } else {
+        /* st already says why (time, or the world check's NULL) */
     }
-    if (st != CORMP_OK) {
+    if (st != CORMP_OK || world == NULL) {
         cormp_fill_fallback(ctx, CORMP_FB_INVALID_INPUT, st, out);
         ctx->last_maneuver = CORMP_M_STOP;
         return st;
