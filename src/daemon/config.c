@@ -12,7 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <ini.h>
 
@@ -42,7 +44,7 @@ typedef struct {
     int arg;    /* channel index */
 } cfg_key_t;
 
-#define PD(name, help) {{"planner", #name, help}, K_DOUBLE, offsetof(cormp_params_t, name), 0}
+#define PD(name, help) {{"planner", #name, (help)}, K_DOUBLE, offsetof(cormp_params_t, name), 0}
 
 static const cfg_key_t k_keys[] = {
     {{"lcm", "url", "LCM provider URL (default " CORMPD_DEFAULT_URL ")"}, K_URL, 0, 0},
@@ -149,10 +151,16 @@ const cormpd_key_info_t *cormpd_config_key(int i)
     return (i >= 0 && i < N_KEYS) ? &k_keys[i].info : NULL;
 }
 
+/* Every caller has checked strlen(src) < cap: nothing is ever cut. */
+static void copy_str(char *dst, size_t cap, const char *src)
+{
+    (void)snprintf(dst, cap, "%s", src);
+}
+
 void cormpd_config_default(cormpd_config_t *c)
 {
     memset(c, 0, sizeof *c);
-    snprintf(c->url, sizeof c->url, "%s", CORMPD_DEFAULT_URL);
+    copy_str(c->url, sizeof c->url, CORMPD_DEFAULT_URL); /* a literal that fits */
     c->queue_capacity = 1000;
     c->start_engaged = 0;
     cormp_adapter_config_default(&c->adapter);
@@ -274,11 +282,6 @@ static int parse_profile(const char *s, uint8_t *out)
     }
     *out = (uint8_t)p;
     return 1;
-}
-
-static void copy_str(char *dst, size_t cap, const char *src)
-{
-    snprintf(dst, cap, "%s", src);
 }
 
 /* Channel names go into an LCM subscription; keep them to characters that
@@ -438,8 +441,10 @@ cormp_status_t cormpd_config_set(cormpd_config_t *c, const char *section, const 
         }
         c->adapter.required[k->arg] = b;
         return CORMP_OK;
+    default:
+        /* every kind_t is handled above: only a corrupt key table gets here */
+        return fail(err, errlen, "internal: key '%s' has no kind", key);
     }
-    return fail(err, errlen, "internal: key '%s' has no kind", key);
 }
 
 typedef struct {
@@ -455,14 +460,14 @@ static int on_ini(void *user, const char *section, const char *name, const char 
         return 0; /* keep the first error; inih reports its line */
     }
     if (section == NULL || section[0] == '\0') {
-        snprintf(lc->msg, sizeof lc->msg, "key '%s' outside a [section]", name);
+        (void)snprintf(lc->msg, sizeof lc->msg, "key '%s' outside a [section]", name); /* a cut message still names the key */
         lc->failed = 1;
         return 0;
     }
     if (strcmp(section, "lcm") != 0 && strcmp(section, "inputs") != 0 && strcmp(section, "daemon") != 0 &&
         strcmp(section, "planner") != 0) {
-        snprintf(lc->msg, sizeof lc->msg, "unknown section [%s] (sections: lcm, inputs, daemon, planner)",
-                 section);
+        (void)snprintf(lc->msg, sizeof lc->msg, "unknown section [%s] (sections: lcm, inputs, daemon, planner)",
+                       section); /* a diagnostic: cut is fine */
         lc->failed = 1;
         return 0;
     }
@@ -478,21 +483,38 @@ cormp_status_t cormpd_config_load(cormpd_config_t *c, const char *path, char *er
     static load_ctx_t lc;
     struct stat sb;
     FILE *f;
-    int r, read_error;
+    int fd, r, read_error;
     memset(&lc, 0, sizeof lc);
     lc.c = c;
-    f = fopen(path, "r");
-    if (f == NULL) {
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer (cormpd would
+     * hang at start-up); for the regular file read below it changes nothing */
+    fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
         return fail(err, errlen, "%s: cannot open: %s", path, strerror(errno));
     }
-    /* fopen() opens a directory too; only a regular file (or a pipe) is a config */
-    if (fstat(fileno(f), &sb) != 0 || S_ISDIR(sb.st_mode)) {
-        fclose(f);
-        return fail(err, errlen, "%s: is a directory, not a config file", path);
+    /* open() opens a directory, a FIFO or a device too; only a regular file
+     * is a config (fstat on the descriptor read: no race with a rename) */
+    if (fstat(fd, &sb) != 0) {
+        int e = errno;
+        (void)close(fd);
+        return fail(err, errlen, "%s: cannot stat: %s", path, strerror(e));
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        (void)close(fd);
+        if (S_ISDIR(sb.st_mode)) {
+            return fail(err, errlen, "%s: is a directory, not a config file", path);
+        }
+        return fail(err, errlen, "%s: not a regular file (a FIFO, device or socket is no config file)", path);
+    }
+    f = fdopen(fd, "r");
+    if (f == NULL) {
+        int e = errno;
+        (void)close(fd);
+        return fail(err, errlen, "%s: cannot open: %s", path, strerror(e));
     }
     r = ini_parse_file(f, on_ini, &lc);
     read_error = ferror(f);
-    fclose(f);
+    (void)fclose(f); /* read only: everything it can report, ferror() did */
     if (read_error) {
         return fail(err, errlen, "%s: read error", path);
     }
@@ -596,6 +618,10 @@ void cormpd_config_print(const cormpd_config_t *c, void *file)
             break;
         case K_FUTURE_MS:
             fprintf(f, "%.15g\n", (double)c->adapter.max_future_us / 1000.0);
+            break;
+        default:
+            /* every kind_t is handled above: a corrupt key table shows as ? */
+            fprintf(f, "?\n");
             break;
         }
     }

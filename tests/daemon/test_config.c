@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "config.h"
@@ -189,6 +190,25 @@ static void test_missing_file(void **state)
     assert_non_null(strstr(err, "is a directory"));
 }
 
+/* Only a regular file is a config: a device reads as empty (defaults), and
+ * opening a FIFO would wait for a writer for ever; both are refused at once. */
+static void test_non_regular_file_refused(void **state)
+{
+    char dir[64], fifo[80];
+    (void)state;
+    assert_int_equal(cormpd_config_load(&cfg, "/dev/null", err, sizeof err), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "/dev/null: not a regular file"));
+    snprintf(dir, sizeof dir, "/tmp/cormpd-fifo-XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    snprintf(fifo, sizeof fifo, "%s/cormpd.ini", dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    err[0] = '\0';
+    assert_int_equal(cormpd_config_load(&cfg, fifo, err, sizeof err), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "not a regular file"));
+    assert_int_equal(unlink(fifo), 0);
+    assert_int_equal(rmdir(dir), 0);
+}
+
 static void test_every_key_has_a_flag_name_and_help(void **state)
 {
     int i, n = cormpd_config_n_keys();
@@ -218,6 +238,7 @@ int main(int argc, char **argv)
         T(test_whole_config_check),
         T(test_profiles_and_rank),
         T(test_missing_file),
+        T(test_non_regular_file_refused),
         T(test_every_key_has_a_flag_name_and_help),
     };
     if (argc < 2) {

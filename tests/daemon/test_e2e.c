@@ -29,6 +29,7 @@
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <lcm/lcm.h>
@@ -219,6 +220,27 @@ static void test_bad_config_and_bad_url_exit_nonzero(void **state)
         assert_true(log_contains(":4: unknown key 'ttc_min' in [planner]"));
     }
     unlink(bad_ini);
+    {
+        /* a folder given for the file: refused, not planning on defaults */
+        char *args[] = {(char *)"cormpd", (char *)"--check-config", (char *)"/tmp", NULL};
+        assert_int_equal(run_cormpd(args, 5000), 2);
+        assert_true(log_contains("/tmp: is a directory, not a config file"));
+    }
+    {
+        /* a FIFO nobody writes to: refused at once, no hang at start-up */
+        char dir[64], fifo[80];
+        snprintf(dir, sizeof dir, "/tmp/cormpd-e2e-XXXXXX");
+        assert_non_null(mkdtemp(dir));
+        snprintf(fifo, sizeof fifo, "%s/cormpd.ini", dir);
+        assert_int_equal(mkfifo(fifo, 0600), 0);
+        {
+            char *args[] = {(char *)"cormpd", (char *)"--config", fifo, NULL};
+            assert_int_equal(run_cormpd(args, 5000), 2);
+            assert_true(log_contains("not a regular file"));
+        }
+        unlink(fifo);
+        rmdir(dir);
+    }
     {
         char *args[] = {(char *)"cormpd", (char *)"--rate", (char *)"80", NULL};
         assert_int_equal(run_cormpd(args, 5000), 2);
