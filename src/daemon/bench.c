@@ -36,6 +36,7 @@
 #define MAX_SAMPLES 40000
 #define MAX_RSS 2000
 #define MAX_ARGS 32
+#define MAX_RATES 16
 #define PUB_PERIOD_US 50000
 
 typedef struct {
@@ -137,12 +138,54 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *u)
     }
 }
 
+/* Copy a command-line value into a buffer; 0 (with a message) if it does
+ * not fit: a cut path or argument list would run something else. */
+static int copy_fits(char *dst, size_t cap, const char *src, const char *what)
+{
+    size_t n = strlen(src);
+    if (n >= cap) {
+        fprintf(stderr, "cormpd-bench: %s is longer than %zu characters\n", what, cap - 1);
+        dst[0] = '\0';
+        return 0;
+    }
+    memcpy(dst, src, n + 1);
+    return 1;
+}
+
+/* A whole-string integer in [lo, hi]. */
+static int parse_int(const char *s, long lo, long hi, int *out)
+{
+    char *end = NULL;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE || v < lo || v > hi) {
+        return 0;
+    }
+    *out = (int)v;
+    return 1;
+}
+
+/* A whole-string finite number in [lo, hi]. */
+static int parse_double(const char *s, double lo, double hi, double *out)
+{
+    char *end = NULL;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !(v >= lo && v <= hi)) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
 static int64_t rss_kb(pid_t pid)
 {
     char path[64], line[256];
     int64_t kb = -1;
     FILE *f;
-    snprintf(path, sizeof path, "/proc/%d/status", (int)pid);
+    (void)snprintf(path, sizeof path, "/proc/%d/status", (int)pid); /* an int fits in 64 */
     f = fopen(path, "r");
     if (f == NULL) {
         return -1;
@@ -152,7 +195,7 @@ static int64_t rss_kb(pid_t pid)
             kb = strtoll(line + 6, NULL, 10);
         }
     }
-    fclose(f);
+    (void)fclose(f); /* read only */
     return kb;
 }
 
@@ -199,7 +242,8 @@ static void publish(lcm_t *lcm, int n_obj, int64_t seq)
         /* traffic in all three lanes, ahead and behind, never on the ego:
          * slots 25 m apart from 30 m behind to 120 m ahead, 1 m of motion */
         int slot = i / 3;
-        double x = -30.0 - 25.0 * (double)(slot % 2) + (double)(slot / 2) * 40.0 + 0.2 * (double)(seq % 5);
+        int pair = slot / 2; /* integer: two slots per 40 m */
+        double x = -30.0 - 25.0 * (double)(slot % 2) + (double)pair * 40.0 + 0.2 * (double)(seq % 5);
         o->x_m = (x > -12.0 && x < 12.0) ? x + 30.0 : x;
         o->y_m = 3.5 * (i % 3 - 1);
         o->vx_mps = 22.0 + (double)(i % 4);
@@ -258,13 +302,16 @@ static int run_rate(const char *cormpd, const char *url, const char *prefix, con
 
     if (prefix != NULL) {
         char *tok, *save = NULL;
-        snprintf(prefix_copy, sizeof prefix_copy, "%s", prefix);
+        if (!copy_fits(prefix_copy, sizeof prefix_copy, prefix, "--prefix")) {
+            lcm_destroy(lcm);
+            return 1;
+        }
         for (tok = strtok_r(prefix_copy, " ", &save); tok != NULL && nargs < MAX_ARGS - 8;
              tok = strtok_r(NULL, " ", &save)) {
             args[nargs++] = tok;
         }
     }
-    snprintf(rate_s, sizeof rate_s, "%g", rate);
+    (void)snprintf(rate_s, sizeof rate_s, "%g", rate); /* %g of a number in [1, 50] fits in 32 */
     args[nargs++] = (char *)cormpd;
     args[nargs++] = (char *)"--url";
     args[nargs++] = (char *)url;
@@ -272,7 +319,10 @@ static int run_rate(const char *cormpd, const char *url, const char *prefix, con
     args[nargs++] = rate_s;
     if (daemon_args != NULL) {
         char *tok, *save = NULL;
-        snprintf(extra_copy, sizeof extra_copy, "%s", daemon_args);
+        if (!copy_fits(extra_copy, sizeof extra_copy, daemon_args, "--daemon-args")) {
+            lcm_destroy(lcm);
+            return 1;
+        }
         for (tok = strtok_r(extra_copy, " ", &save); tok != NULL && nargs < MAX_ARGS - 1;
              tok = strtok_r(NULL, " ", &save)) {
             args[nargs++] = tok;
@@ -359,7 +409,7 @@ static void default_cormpd(char *out, size_t cap)
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     char *slash;
     if (n <= 0) {
-        snprintf(out, cap, "cormpd");
+        (void)copy_fits(out, cap, "cormpd", "cormpd path");
         return;
     }
     self[n] = '\0';
@@ -367,7 +417,9 @@ static void default_cormpd(char *out, size_t cap)
     if (slash != NULL) {
         *slash = '\0';
     }
-    snprintf(out, cap, "%s/cormpd", self);
+    if (snprintf(out, cap, "%s/cormpd", self) >= (int)cap) {
+        (void)copy_fits(out, cap, "cormpd", "cormpd path"); /* its folder is too long: look it up in PATH */
+    }
 }
 
 int main(int argc, char **argv)
@@ -381,27 +433,39 @@ int main(int argc, char **argv)
     char cormpd[PATH_MAX + 16], rates[128];
     const char *url = "udpm://239.255.76.67:7890?ttl=0&recv_buf_size=4194304", *prefix = NULL;
     const char *daemon_args = NULL;
-    int seconds = 10, n_obj = 16, opt, rc = 0;
+    int seconds = 10, n_obj = 16, opt, rc = 0, n_rates = 0, i;
+    double rate[MAX_RATES];
     char *tok, *save = NULL;
 
     default_cormpd(cormpd, sizeof cormpd);
-    snprintf(rates, sizeof rates, "10,20");
+    (void)copy_fits(rates, sizeof rates, "10,20", "--rates");
     while ((opt = getopt_long(argc, argv, "d:u:s:r:o:p:a:h", opts, NULL)) != -1) {
         switch (opt) {
         case 'd':
-            snprintf(cormpd, sizeof cormpd, "%s", optarg);
+            if (!copy_fits(cormpd, sizeof cormpd, optarg, "--cormpd")) {
+                return 2;
+            }
             break;
         case 'u':
             url = optarg;
             break;
         case 's':
-            seconds = atoi(optarg);
+            if (!parse_int(optarg, 1, 600, &seconds)) {
+                fprintf(stderr, "cormpd-bench: --seconds '%s' is not an integer in 1..600\n", optarg);
+                return 2;
+            }
             break;
         case 'r':
-            snprintf(rates, sizeof rates, "%s", optarg);
+            if (!copy_fits(rates, sizeof rates, optarg, "--rates")) {
+                return 2;
+            }
             break;
         case 'o':
-            n_obj = atoi(optarg);
+            if (!parse_int(optarg, 0, CORMP_MAX_OBJECTS, &n_obj)) {
+                fprintf(stderr, "cormpd-bench: --objects '%s' is not an integer in 0..%d\n", optarg,
+                        CORMP_MAX_OBJECTS);
+                return 2;
+            }
             break;
         case 'p':
             prefix = optarg;
@@ -419,14 +483,18 @@ int main(int argc, char **argv)
         fprintf(stderr, "cormpd-bench: --seconds 1..600, --objects 0..%d\n", CORMP_MAX_OBJECTS);
         return 2;
     }
-    signal(SIGPIPE, SIG_IGN);
+    (void)signal(SIGPIPE, SIG_IGN); /* cannot fail for a valid signal number */
+    /* every rate checked before the first run */
     for (tok = strtok_r(rates, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
-        double r = atof(tok);
-        if (r < 1.0 || r > 50.0) {
-            fprintf(stderr, "cormpd-bench: rate %s out of [1, 50]\n", tok);
+        if (n_rates >= MAX_RATES || !parse_double(tok, 1.0, 50.0, &rate[n_rates])) {
+            fprintf(stderr, "cormpd-bench: rate '%s' is not a number in [1, 50] (at most %d rates)\n", tok,
+                    MAX_RATES);
             return 2;
         }
-        rc |= run_rate(cormpd, url, prefix, daemon_args, r, seconds, n_obj);
+        n_rates++;
+    }
+    for (i = 0; i < n_rates; i++) {
+        rc |= run_rate(cormpd, url, prefix, daemon_args, rate[i], seconds, n_obj);
     }
     return rc;
 }

@@ -460,14 +460,15 @@ static int on_ini(void *user, const char *section, const char *name, const char 
         return 0; /* keep the first error; inih reports its line */
     }
     if (section == NULL || section[0] == '\0') {
-        (void)snprintf(lc->msg, sizeof lc->msg, "key '%s' outside a [section]", name); /* a cut message still names the key */
+        /* diagnostics: a message cut at its buffer still names the problem */
+        (void)snprintf(lc->msg, sizeof lc->msg, "key '%s' outside a [section]", name);
         lc->failed = 1;
         return 0;
     }
     if (strcmp(section, "lcm") != 0 && strcmp(section, "inputs") != 0 && strcmp(section, "daemon") != 0 &&
         strcmp(section, "planner") != 0) {
         (void)snprintf(lc->msg, sizeof lc->msg, "unknown section [%s] (sections: lcm, inputs, daemon, planner)",
-                       section); /* a diagnostic: cut is fine */
+                       section);
         lc->failed = 1;
         return 0;
     }

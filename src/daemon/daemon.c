@@ -53,24 +53,25 @@ cormp_status_t cormpd_open(cormpd_t *d, const cormpd_config_t *cfg, char *err, s
     d->params = cfg->params;
     st = cormp_init(&d->ctx, &d->params);
     if (st != CORMP_OK) {
-        snprintf(err, errlen, "planner parameters refused: %s", cormp_status_str(st));
+        /* (void): a diagnostic cut at errlen still says what failed */
+        (void)snprintf(err, errlen, "planner parameters refused: %s", cormp_status_str(st));
         return st;
     }
     st = cormp_adapter_init(&d->ad, &cfg->adapter);
     if (st != CORMP_OK) {
-        snprintf(err, errlen, "adapter configuration refused: %s", cormp_status_str(st));
+        (void)snprintf(err, errlen, "adapter configuration refused: %s", cormp_status_str(st));
         return st;
     }
     d->lcm = lcm_create(cfg->url);
     if (d->lcm == NULL) {
         if (strncmp(cfg->url, "udpm://", 7) == 0) {
-            snprintf(err, errlen,
+            (void)snprintf(err, errlen,
                      "cannot start LCM on '%s'. UDP multicast needs a route: for this machine only run "
                      "'ip link set lo up && ip route add 224.0.0.0/4 dev lo' (as root), or point --url at "
                      "a network with multicast; keep ttl=0 to stay on this host",
                      cfg->url);
         } else {
-            snprintf(err, errlen, "cannot start LCM on '%s': check the URL (udpm://ADDR:PORT?ttl=0, memq://)",
+            (void)snprintf(err, errlen, "cannot start LCM on '%s': check the URL (udpm://ADDR:PORT?ttl=0, memq://)",
                      cfg->url);
         }
         return CORMP_ERR_IO;
@@ -83,13 +84,13 @@ cormp_status_t cormpd_open(cormpd_t *d, const cormpd_config_t *cfg, char *err, s
          * regular expression (config.c), so the name is the pattern. */
         s = lcm_subscribe(d->lcm, cfg->adapter.name[ch], on_message, &d->sub[ch]);
         if (s == NULL) {
-            snprintf(err, errlen, "cannot subscribe to '%s' on '%s'", cfg->adapter.name[ch], cfg->url);
+            (void)snprintf(err, errlen, "cannot subscribe to '%s' on '%s'", cfg->adapter.name[ch], cfg->url);
             lcm_destroy(d->lcm);
             d->lcm = NULL;
             return CORMP_ERR_IO;
         }
         if (lcm_subscription_set_queue_capacity(s, cfg->queue_capacity) != 0) {
-            snprintf(err, errlen, "cannot set the LCM queue capacity to %d", cfg->queue_capacity);
+            (void)snprintf(err, errlen, "cannot set the LCM queue capacity to %d", cfg->queue_capacity);
             lcm_destroy(d->lcm);
             d->lcm = NULL;
             return CORMP_ERR_IO;
@@ -268,7 +269,7 @@ static void ns_to_ts(int64_t ns, struct timespec *ts)
     ts->tv_nsec = (long)(ns % NS_PER_S);
 }
 
-void cormpd_run(cormpd_t *d, volatile sig_atomic_t *stop)
+void cormpd_run(cormpd_t *d, const volatile sig_atomic_t *stop)
 {
     const int64_t period = (int64_t)((double)NS_PER_S / d->params.rate_hz + 0.5);
     int64_t deadline = mono_ns();

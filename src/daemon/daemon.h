@@ -85,7 +85,7 @@ cormp_status_t cormpd_tick(cormpd_t *d, int64_t now_us);
  * deadline advances by one period on CLOCK_MONOTONIC (no drift); a cycle
  * that ends after the next deadline is an overrun, and after more than a
  * period behind the deadline is re-based to now (counted in rebases). */
-void cormpd_run(cormpd_t *d, volatile sig_atomic_t *stop);
+void cormpd_run(cormpd_t *d, const volatile sig_atomic_t *stop);
 
 /* Publish STATUS now (also called by the tick at 1 Hz). */
 void cormpd_publish_status(cormpd_t *d, int64_t now_us);

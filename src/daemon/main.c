@@ -52,13 +52,15 @@ static void build_options(void)
         g_opts[k++] = fixed[i];
     }
     for (i = 0; i < n && i < MAX_KEYS; i++) {
-        char *p;
-        snprintf(g_optname[i], sizeof g_optname[i], "%s", cormpd_config_key(i)->key);
-        for (p = g_optname[i]; *p != '\0'; p++) {
-            if (*p == '_') {
-                *p = '-';
-            }
+        const char *key = cormpd_config_key(i)->key;
+        size_t j, len = strlen(key);
+        if (len >= sizeof g_optname[i]) {
+            len = sizeof g_optname[i] - 1; /* not reached: keys are under 60 characters (tests/daemon) */
         }
+        for (j = 0; j < len; j++) {
+            g_optname[i][j] = key[j] == '_' ? '-' : key[j];
+        }
+        g_optname[i][len] = '\0';
         g_opts[k].name = g_optname[i];
         g_opts[k].has_arg = required_argument;
         g_opts[k].flag = NULL;
@@ -113,6 +115,8 @@ static int apply_flags(int argc, char **argv)
             key = "rate_hz";
         } else if (opt == OPT_HORIZON) {
             key = "horizon_s";
+        } else {
+            /* an action or the config file: the first pass handled it */
         }
         if (key != NULL && cormpd_config_set(&g_cfg, NULL, key, optarg, err, sizeof err) != CORMP_OK) {
             fprintf(stderr, "cormpd: command line: %s\n", err);
@@ -194,7 +198,7 @@ int main(int argc, char **argv)
     sa.sa_flags = 0; /* no SA_RESTART: the sleep returns at once */
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN);
+    (void)signal(SIGPIPE, SIG_IGN); /* cannot fail for a valid signal number */
 
     /* Before LCM starts, so that its receive thread inherits the policy. */
     if (g_cfg.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {

@@ -128,6 +128,8 @@ cormp_status_t cormp_adapter_config_validate(const cormp_adapter_config_t *cfg, 
             bad = k_stale_field[i];
         } else if (cfg->required[i] > 1) {
             bad = k_req_field[i];
+        } else {
+            /* this channel's settings are good */
         }
         names[i] = cfg->name[i];
         fields[i] = k_name_field[i];
@@ -812,6 +814,8 @@ cormp_status_t cormp_adapter_build_world(const cormp_adapter_t *ad, int64_t now_
                 st = CORMP_ERR_STALE;
             } else if (c->invalid && st == CORMP_OK) {
                 st = reason_status(c->last_reason);
+            } else {
+                /* usable, or a worse problem of another channel already won */
             }
         }
     }

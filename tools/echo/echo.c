@@ -7,6 +7,7 @@
  *   cormp-echo --log run.lcmlog [--brief]   from a log
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <poll.h>
 #include <signal.h>
@@ -237,6 +238,20 @@ static void usage(FILE *f)
                "  --count N     stop after N messages\n");
 }
 
+/* A channel name that fits its buffer; a cut name would match another
+ * channel, so a longer one is an error. */
+static int set_channel(char dst[CORMP_CHANNEL_NAME_MAX], const char *name)
+{
+    size_t n = strlen(name);
+    if (n == 0 || n >= CORMP_CHANNEL_NAME_MAX) {
+        fprintf(stderr, "cormp-echo: channel name '%s' must be 1..%d characters\n", name,
+                CORMP_CHANNEL_NAME_MAX - 1);
+        return 0;
+    }
+    memcpy(dst, name, n + 1);
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -249,8 +264,8 @@ int main(int argc, char **argv)
     struct sigaction sa;
     int opt, rc;
 
-    snprintf(g.maneuver_ch, sizeof g.maneuver_ch, "CORMP_MANEUVER");
-    snprintf(g.status_ch, sizeof g.status_ch, "CORMP_STATUS");
+    (void)set_channel(g.maneuver_ch, "CORMP_MANEUVER");
+    (void)set_channel(g.status_ch, "CORMP_STATUS");
     while ((opt = getopt_long(argc, argv, "u:l:m:s:bn:h", opts, NULL)) != -1) {
         switch (opt) {
         case 'u':
@@ -260,17 +275,28 @@ int main(int argc, char **argv)
             log = optarg;
             break;
         case 'm':
-            snprintf(g.maneuver_ch, sizeof g.maneuver_ch, "%s", optarg);
+            if (!set_channel(g.maneuver_ch, optarg)) {
+                return 2;
+            }
             break;
         case 's':
-            snprintf(g.status_ch, sizeof g.status_ch, "%s", optarg);
+            if (!set_channel(g.status_ch, optarg)) {
+                return 2;
+            }
             break;
         case 'b':
             g.brief = 1;
             break;
-        case 'n':
-            g.max_count = strtol(optarg, NULL, 10);
+        case 'n': {
+            char *end = NULL;
+            errno = 0;
+            g.max_count = strtol(optarg, &end, 10);
+            if (end == optarg || *end != '\0' || errno == ERANGE || g.max_count < 0) {
+                fprintf(stderr, "cormp-echo: --count '%s' is not a whole number >= 0\n", optarg);
+                return 2;
+            }
             break;
+        }
         case 'h':
             usage(stdout);
             return 0;

@@ -10,6 +10,7 @@
 
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,6 +31,34 @@ static double now_s(void)
     struct timespec ts;
     (void)clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* A whole-string number, integer or not: 0 if s is not one (atof would
+ * give 0 for "abc" and 45 for "45min"); the ranges are checked after. */
+static int parse_num(const char *s, double *out)
+{
+    char *end = NULL;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int parse_count(const char *s, int *out)
+{
+    char *end = NULL;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE || v < INT_MIN || v > INT_MAX) {
+        return 0;
+    }
+    *out = (int)v;
+    return 1;
 }
 
 static void usage(FILE *f)
@@ -106,32 +135,36 @@ int main(int argc, char **argv)
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     double minutes = 45.0, rate = 10.0;
-    int objects = 32, repeat = 3, keep = 0, c;
+    int objects = 32, repeat = 3, keep = 0, c, ok = 1;
     const char *dir = getenv("TMPDIR");
     if (dir == NULL || dir[0] == '\0') {
         dir = "/tmp";
     }
     while ((c = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
         switch (c) {
-        case 'm': minutes = atof(optarg); break;
-        case 'n': objects = atoi(optarg); break;
-        case 'r': rate = atof(optarg); break;
+        case 'm': ok = ok && parse_num(optarg, &minutes); break;
+        case 'n': ok = ok && parse_count(optarg, &objects); break;
+        case 'r': ok = ok && parse_num(optarg, &rate); break;
         case 'd': dir = optarg; break;
-        case 'k': repeat = atoi(optarg); break;
+        case 'k': ok = ok && parse_count(optarg, &repeat); break;
         case 'K': keep = 1; break;
         case 'h': usage(stdout); return 0;
         default: usage(stderr); return 2;
         }
     }
-    if (!(minutes > 0.0 && minutes <= 24 * 60.0) || objects < 0 || objects > 64 || !(rate >= 1.0 && rate <= 50.0) ||
+    if (!ok || !(minutes > 0.0 && minutes <= 24 * 60.0) || objects < 0 || objects > 64 || !(rate >= 1.0 && rate <= 50.0) ||
         repeat < 1 || repeat > 100) {
         fprintf(stderr, "cormp-replay-bench: bad arguments\n");
         usage(stderr);
         return 2;
     }
     char log_path[4096], out_dir[4096];
-    snprintf(log_path, sizeof log_path, "%s/cormp-bench-drive.lcmlog", dir);
-    snprintf(out_dir, sizeof out_dir, "%s/cormp-bench-out", dir);
+    /* a cut path would write (and remove) somewhere else */
+    if (snprintf(log_path, sizeof log_path, "%s/cormp-bench-drive.lcmlog", dir) >= (int)sizeof log_path ||
+        snprintf(out_dir, sizeof out_dir, "%s/cormp-bench-out", dir) >= (int)sizeof out_dir) {
+        fprintf(stderr, "cormp-replay-bench: --dir is too long\n");
+        return 2;
+    }
 
     cormp_synth_t s;
     cormp_synth_default(&s);
@@ -202,7 +235,7 @@ int main(int argc, char **argv)
         const char *names[5] = {"out.lcmlog", "cycles.jsonl", "cycles.csv", "summary.json", "summary.txt"};
         char p[4200];
         for (int i = 0; i < 5; i++) {
-            snprintf(p, sizeof p, "%s/%s", out_dir, names[i]);
+            (void)snprintf(p, sizeof p, "%s/%s", out_dir, names[i]); /* out_dir < 4096, p 4200: fits */
             (void)remove(p);
         }
         (void)remove(out_dir);

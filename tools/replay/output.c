@@ -83,7 +83,7 @@ static void put_num(line_t *l, double v, int json, int dec)
     double a = fabs(v);
     if (a >= 1e12) {
         char tmp[40];
-        snprintf(tmp, sizeof tmp, "%.6g", v);
+        (void)snprintf(tmp, sizeof tmp, "%.6g", v); /* %.6g of a finite double: at most 13 characters */
         put(l, tmp);
         return;
     }
@@ -412,8 +412,9 @@ void cormp_out_summary_txt(FILE *f, const cormp_replay_t *r)
     for (int p = 0; p < CORMP_N_PLANNERS; p++) {
         const cormp_agree_t *a = &res->agree[p];
         char lm[32], rm[32];
-        snprintf(lm, sizeof lm, "%u/%u", (unsigned)a->dir[0].matched, (unsigned)a->dir[0].driver);
-        snprintf(rm, sizeof rm, "%u/%u", (unsigned)a->dir[1].matched, (unsigned)a->dir[1].driver);
+        /* two 32-bit numbers and a slash: at most 21 characters of 32 */
+        (void)snprintf(lm, sizeof lm, "%u/%u", (unsigned)a->dir[0].matched, (unsigned)a->dir[0].driver);
+        (void)snprintf(rm, sizeof rm, "%u/%u", (unsigned)a->dir[1].matched, (unsigned)a->dir[1].driver);
         fprintf(f, "  %-8s %12s %12.2f %12s %12.2f %10u %10u\n", cormp_planner_str(p), lm, a->dir[0].mean_lead_s, rm,
                 a->dir[1].mean_lead_s, (unsigned)a->proposed_not_made[0], (unsigned)a->proposed_not_made[1]);
     }

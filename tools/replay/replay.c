@@ -249,13 +249,14 @@ static int run_cycle(cormp_replay_t *r, int64_t now_us)
         memcpy(meta.age_us, age, sizeof meta.age_us);
         meta.engaged = r->engaged;
         meta.compute_us = 0;
-        int n = cormp_adapter_encode_maneuver(&r->ad, &r->out, &meta, r->enc, (int)sizeof r->enc);
+        int n = cormp_adapter_encode_maneuver(&r->ad, &r->out, &meta, r->enc.maneuver,
+                                              (int)sizeof r->enc.maneuver);
         if (n > 0) {
             pace_to(r, now_us);
-            if (log_write(r, r->o.adcfg.out_maneuver, now_us, r->enc, n) < 0) {
+            if (log_write(r, r->o.adcfg.out_maneuver, now_us, r->enc.maneuver, n) < 0) {
                 return -1;
             }
-            publish(r, r->o.adcfg.out_maneuver, r->enc, n);
+            publish(r, r->o.adcfg.out_maneuver, r->enc.maneuver, n);
         }
         if (now_us >= r->next_status_us) {
             r->next_status_us = now_us + 1000000;
@@ -269,12 +270,12 @@ static int run_cycle(cormp_replay_t *r, int64_t now_us)
             info.stale_mask = stale;
             info.cycles = (int64_t)r->res.cycles + 1;
             info.fallbacks = (int64_t)r->res.fallback_cycles;
-            n = cormp_adapter_encode_status(&r->ad, &info, r->enc, (int)sizeof r->enc);
+            n = cormp_adapter_encode_status(&r->ad, &info, r->enc.status, (int)sizeof r->enc.status);
             if (n > 0) {
-                if (log_write(r, r->o.adcfg.out_status, now_us, r->enc, n) < 0) {
+                if (log_write(r, r->o.adcfg.out_status, now_us, r->enc.status, n) < 0) {
                     return -1;
                 }
-                publish(r, r->o.adcfg.out_status, r->enc, n);
+                publish(r, r->o.adcfg.out_status, r->enc.status, n);
             }
         }
     }

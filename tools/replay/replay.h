@@ -101,8 +101,10 @@ typedef struct {
     cormp_cycle_rec_t ring[CORMP_REPLAY_RING];
     uint64_t ring_head, ring_count; /* ring_head: cycle number of the oldest held record */
     uint64_t ring_delay;
-    uint8_t enc[CORMP_MANEUVER_MAX_BYTES > CORMP_STATUS_MAX_BYTES ? CORMP_MANEUVER_MAX_BYTES
-                                                                  : CORMP_STATUS_MAX_BYTES];
+    union {
+        uint8_t maneuver[CORMP_MANEUVER_MAX_BYTES];
+        uint8_t status[CORMP_STATUS_MAX_BYTES];
+    } enc; /* one encoded output at a time, large enough for either */
     uint8_t engaged;
     int64_t next_status_us;
     void *lcm;                 /* lcm_t * when publishing */
