@@ -31,3 +31,9 @@ target_link_libraries(test_daemon_e2e PRIVATE cormp_lcm cormp_testmsg PkgConfig:
 add_test(NAME daemon_e2e_udpm COMMAND test_daemon_e2e $<TARGET_FILE:cormpd>
          "udpm://239.255.76.67:7813?ttl=0&recv_buf_size=4194304")
 set_tests_properties(daemon_e2e_udpm PROPERTIES LABELS udpm TIMEOUT 90)
+
+# cormpd-bench refuses a number it cannot read whole, before starting anything
+add_test(NAME daemon_bench_bad_args COMMAND cormpd-bench --seconds 5x)
+set_tests_properties(daemon_bench_bad_args PROPERTIES PASS_REGULAR_EXPRESSION "--seconds '5x' is not an integer in 1..600")
+add_test(NAME daemon_bench_bad_rate COMMAND cormpd-bench --rates 10,abc --seconds 1)
+set_tests_properties(daemon_bench_bad_rate PROPERTIES PASS_REGULAR_EXPRESSION "rate 'abc' is not a number in \\[1, 50\\]")

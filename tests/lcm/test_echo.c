@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <lcm/eventlog.h>
@@ -176,12 +177,40 @@ static void test_brief_is_one_line_each(void **state)
     assert_null(strstr(text, "STATUS"));
 }
 
+/* Bad flags are refused with exit 2 and a message, not read as 0 (count
+ * "x" printed everything) or cut (a 70-character channel name matched
+ * another channel). */
+static void test_bad_flags_refused(void **state)
+{
+    static const char *const bad[] = {
+        "--count x", "--count 5x", "--count -1",
+        "--maneuver-channel CORMP_MANEUVER_0123456789012345678901234567890123456789012345678901234567",
+        "--status-channel ''",
+    };
+    char cmd[512];
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        FILE *p;
+        size_t n;
+        snprintf(cmd, sizeof cmd, "'%s' --log '%s' %s 2>&1", g_echo, g_logpath, bad[i]);
+        p = popen(cmd, "r");
+        assert_non_null(p);
+        n = fread(text, 1, sizeof text - 1, p);
+        text[n] = '\0';
+        assert_int_equal(WEXITSTATUS(pclose(p)), 2);
+        assert_non_null(strstr(text, "cormp-echo: "));
+        assert_null(strstr(text, "MANEUVER seq"));
+    }
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_maneuver_is_explained),
         cmocka_unit_test(test_fallback_reason_and_status_counters),
         cmocka_unit_test(test_brief_is_one_line_each),
+        cmocka_unit_test(test_bad_flags_refused),
     };
     if (argc < 2) {
         fprintf(stderr, "usage: %s CORMP_ECHO_BINARY\n", argv[0]);
