@@ -68,6 +68,20 @@ static inline double rss(const cormp_params_t *p, double v_rear, double v_front)
     return d > 0.0 ? d : 0.0;
 }
 
+/* The two halves of rss(): d = rss_rear(v_rear) - rss_front(v_front),
+ * clamped at 0, with the same operations in the same order (so tabulating
+ * one half gives the same bits). */
+static inline double rss_rear(const cormp_params_t *p, double v_rear)
+{
+    double rho = p->rss_response_s;
+    double vr = v_rear + rho * p->rss_accel_max_mps2;
+    return v_rear * rho + 0.5 * p->rss_accel_max_mps2 * rho * rho + vr * vr / (2.0 * p->rss_brake_min_mps2);
+}
+static inline double rss_front(const cormp_params_t *p, double v_front)
+{
+    return v_front * v_front / (2.0 * p->rss_brake_max_mps2);
+}
+
 double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front)
 {
     double rho = p->rss_response_s;
@@ -740,6 +754,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         path.range = cormp_max(thi - path.tab[0], path.tab[0] - tlo);
     }
     double v_hi = tr->v[0], v_lo = tr->v[0];
+    double ds_lo = 1e30, ds_hi = -1e30; /* range of the ego's advance per sample */
     uint8_t order[CORMP_MAX_OBJECTS];
     double seps[CORMP_MAX_OBJECTS];
     int n_rel = 0, oi;
@@ -748,6 +763,21 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         yhi = cormp_max(yhi, tr->y[k]);
         v_hi = cormp_max(v_hi, tr->v[k]);
         v_lo = cormp_min(v_lo, tr->v[k]);
+        ds_lo = cormp_min(ds_lo, tr->s[k] - tr->s[k - 1]);
+        ds_hi = cormp_max(ds_hi, tr->s[k] - tr->s[k - 1]);
+    }
+    if (n < 2) {
+        ds_lo = ds_hi = 0.0;
+    }
+    /* Per-sample terms shared by every object: uncertainty growth, and the
+     * ego's halves of the RSS distance (as the rear and as the front car). */
+    double g_unc[CORMP_MAX_SAMPLES], g_lat[CORMP_MAX_SAMPLES], rr_ego[CORMP_MAX_SAMPLES], rf_ego[CORMP_MAX_SAMPLES];
+    for (k = 0; k < n; k++) {
+        double t = (double)k * p->dt_s;
+        g_unc[k] = p->growth_mps * t;
+        g_lat[k] = cormp_min(g_unc[k], p->growth_lat_max_m);
+        rr_ego[k] = rss_rear(p, tr->v[k]);
+        rf_ego[k] = rss_front(p, tr->v[k]);
     }
     for (k = 0; k <= PATH_TAB; k++) { /* meeting points lie on the path beyond the horizon too */
         ylo = cormp_min(ylo, path.tab[k]);
@@ -787,6 +817,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
          * (gap over the largest RSS distance in play), TTC above its limit,
          * no overlap. */
         double vo = cormp_max(0.0, pr->vx);
+        double rr_obj = rss_rear(p, vo), rf_obj = rss_front(p, vo);
         double far_ahead = cormp_max(rss(p, v_hi, vo), p->ttc_min_s * (v_hi - pr->vx));
         double far_behind = cormp_max(rss(p, vo, v_lo), p->ttc_min_s * (pr->vx - v_lo));
         far_ahead = cormp_max(far_ahead, p->inflate_lon_m) + unc_max;
@@ -803,16 +834,29 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < p->inflate_lon_m + pr->unc0_m) {
             lat_cap = 0.5 * latc0;
         }
+        /* Coarse skip along x: the longitudinal clearance changes by at most
+         * `rate` per sample (the object's constant step in x against the
+         * ego's smallest and largest step), so a sample that is out of reach
+         * by a slack of j * rate rules out the next j samples too: they are
+         * skipped without looking at them (the same samples the per-sample
+         * test below would skip). */
+        double step_x = n > 1 ? (pr->x[n - 1] - pr->x[0]) / (double)(n - 1) : 0.0;
+        double rate = cormp_max(fabs(step_x - ds_lo), fabs(step_x - ds_hi)) * 1.001 + 1e-6;
+        double inv_rate = 0.999 / rate;
+        double far_max = cormp_max(far_ahead, far_behind) + 1e-6;
         for (k = 0; k < n; k++) {
             double dx = pr->x[k] - tr->s[k];
             double lonc = fabs(dx) - pr->hx - hx_e;
-            double t, unc, ulat, lat_m, latc, lat_meet, mu_lat;
+            double unc, ulat, lat_m, latc, lat_meet, mu_lat;
             if (lonc > (dx > 0.0 ? far_ahead : far_behind)) {
+                double slack = lonc - far_max;
+                if (slack > rate) {
+                    k += (int)cormp_min(slack * inv_rate, (double)n);
+                }
                 continue;
             }
-            t = (double)k * p->dt_s;
-            unc = pr->unc0_m + p->growth_mps * t;
-            ulat = pr->unc0_m + cormp_min(p->growth_mps * t, p->growth_lat_max_m);
+            unc = pr->unc0_m + g_unc[k];
+            ulat = pr->unc0_m + g_lat[k];
             lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
             latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
             lat_meet = latc;
@@ -857,9 +901,9 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                 if (gap <= 0.0) {
                     mu_lon = 0.0;
                 } else {
-                    d = dx > 0.0 ? rss(p, tr->v[k], vo) : rss(p, vo, tr->v[k]);
-                    /* cormp_mu_safety_pair, inlined */
-                    mu_lon = d <= 0.0 ? 1.0 : cormp_min(1.0, gap / d);
+                    d = dx > 0.0 ? rr_ego[k] - rf_obj : rr_obj - rf_ego[k]; /* rss() from its halves */
+                    /* cormp_mu_safety_pair, inlined (gap >= d > 0: gap / d >= 1) */
+                    mu_lon = d <= 0.0 ? 1.0 : (gap >= d ? 1.0 : gap / d);
                 }
                 mu_lon = cormp_max(mu_lon, mu_lat);
                 safety = cormp_min(safety, mu_lon);
