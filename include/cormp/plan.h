@@ -172,6 +172,10 @@ typedef struct {
     double est_d, est_smax, est_range, est_hx_max;
     double est_tab[CORMP_PATH_TAB + 1];
     double est_y[CORMP_MAX_SAMPLES];
+    /* lateral "in the way" test of lead candidate c (est_idx order) at sample
+     * k on the estimate's path, where the ego's front meets the object's
+     * rear: 0 not computed yet, 1 in the way, 2 clear (shared by the four) */
+    uint8_t est_lead_memo[CORMP_MAX_OBJECTS][CORMP_MAX_SAMPLES];
 } cormp_scene_t;
 
 /* Planner context: all state that persists across cycles. Owned by the

@@ -113,6 +113,7 @@ typedef struct {
     int curved;               /* the tabulated y varies by more than 5 cm */
     double range;             /* max |y(s) - y(0)| over the table */
     double lead_hx_max;       /* largest half length among the lead candidates */
+    uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
 } path_t;
 
 static double beta(double u)
@@ -241,13 +242,29 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
         }
         g = dx - pr->hx - hx_e;
         if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
-            double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_e;
-            if (off >= path->range) {
-                continue; /* clear of anything the path can reach */
-            }
-            y_meet = path->curved ? path_y_fast(path, s + cormp_max(g, 0.0)) : path->tab[0];
-            if (fabs(pr->y[k] - y_meet) >= pr->hy + hy_e) {
-                continue;
+            /* Where the ego's front meets the object's rear (s + g) the test
+             * does not depend on s: on the shared keep-lane path it is
+             * computed once per candidate and sample. Alongside (g < 0) the
+             * meeting point is the ego's own s. */
+            uint8_t *memo = (path->memo != NULL && g >= 0.0) ? &path->memo[c][k] : NULL;
+            if (memo != NULL && *memo != 0) {
+                if (*memo == 2) {
+                    continue;
+                }
+            } else {
+                double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_e;
+                int clear = off >= path->range; /* clear of anything the path can reach */
+                if (!clear) {
+                    y_meet = path->curved ? path_y_fast(path, g >= 0.0 ? pr->x[k] - pr->hx - hx_e : s)
+                                          : path->tab[0];
+                    clear = fabs(pr->y[k] - y_meet) >= pr->hy + hy_e;
+                }
+                if (memo != NULL) {
+                    *memo = (uint8_t)(clear ? 2 : 1);
+                }
+                if (clear) {
+                    continue;
+                }
             }
         }
         if (!found || g < *gap) {
@@ -419,6 +436,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         nc = sc->est_nc;
         memcpy(idx, sc->est_idx, (size_t)nc);
         path.lead_hx_max = sc->est_hx_max;
+        path.memo = sc->est_lead_memo;
     } else {
         path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
         for (k = 0; k < n; k++) {
@@ -435,6 +453,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             sc->est_nc = (uint8_t)nc;
             memcpy(sc->est_idx, idx, (size_t)nc);
             sc->est_hx_max = path.lead_hx_max;
+            memset(sc->est_lead_memo, 0, (size_t)nc * sizeof sc->est_lead_memo[0]);
+            path.memo = sc->est_lead_memo;
             sc->est_valid = 1;
         }
     }
