@@ -176,6 +176,10 @@ typedef struct {
      * k on the estimate's path, where the ego's front meets the object's
      * rear: 0 not computed yet, 1 in the way, 2 clear (shared by the four) */
     uint8_t est_lead_memo[CORMP_MAX_OBJECTS][CORMP_MAX_SAMPLES];
+    /* KLA's profile this cycle is also KLS's: at every sample either KLA's
+     * target acceleration was 0 or the lead-following law was below both
+     * targets (so KLS's trajectory is a copy of KLA's) */
+    uint8_t kls_is_kla;
 } cormp_scene_t;
 
 /* Planner context: all state that persists across cycles. Owned by the

@@ -288,8 +288,9 @@ typedef struct {
 /* Integrate the profile of one maneuver; returns the stopping position of
  * the centre (s at standstill, or s_N + v_N^2 / 2b for STOP). */
 static double integrate(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, cormp_traj_t *tr,
-                        int n, const prof_t *pf, const path_t *path, const uint8_t *idx, int nc)
+                        int n, const prof_t *pf, const path_t *path, const uint8_t *idx, int nc, int *kls_same)
 {
+    int same = pf->m == CORMP_M_KLA;
     double dt = p->dt_s, a_prev = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
     double s = 0.0, v = w->ego.speed_mps, amax_abs = 0.0;
     int k, lateral = is_lateral(pf->m);
@@ -333,7 +334,13 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
             break;
         }
         if (lead) {
-            at = cormp_min(at, follow_accel(p, v, gap, vl));
+            double fa = follow_accel(p, v, gap, vl);
+            /* KLS (target 0) takes the same acceleration when KLA's target is 0
+             * or the lead's law is below both: min() returns that operand */
+            same = same && (at == 0.0 || fa <= cormp_min(at, 0.0));
+            at = cormp_min(at, fa);
+        } else {
+            same = same && at == 0.0;
         }
         at = cormp_clamp(at, p->a_min_mps2, p->a_max_mps2);
         if (v <= 0.0 && at <= 0.0) {
@@ -354,6 +361,9 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
         a_prev = (v <= 0.0 && a < 0.0) ? 0.0 : a;
     }
     tr->a_lon_peak_mps2 = amax_abs;
+    if (kls_same != NULL) {
+        *kls_same = same;
+    }
     if (pf->m == CORMP_M_STOP && tr->v[n - 1] > 0.0 && pf->b_stop > 0.0) {
         return tr->s[n - 1] + tr->v[n - 1] * tr->v[n - 1] / (2.0 * pf->b_stop);
     }
@@ -483,7 +493,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         double xs = stop_point(p, w, sc);
         if (xs >= CORMP_FAR) {
             pf.b_stop = p->stop_decel_mps2;
-            (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+            (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc, NULL);
         } else {
             double d = xs - hx_e;
             int it;
@@ -498,7 +508,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             }
             pf.b_stop = cormp_min(pf.b_stop, -p->a_min_mps2);
             for (it = 0; it < CORMP_STOP_ITER; it++) {
-                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc, NULL);
                 if (end <= d + 0.05 || d <= 0.05) {
                     break;
                 }
@@ -510,7 +520,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
                 pf.b_stop = cormp_min(-p->a_min_mps2, pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
             }
             if (it == CORMP_STOP_ITER) {
-                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc, NULL);
                 tr->dyn_fail = (uint8_t)(end > d + 0.05);
             }
             if (d <= 0.05 && v0 > 0.1) {
@@ -518,7 +528,11 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             }
         }
     } else {
-        (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc);
+        int kls_same = 0;
+        (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc, &kls_same);
+        if (m == CORMP_M_KLA) {
+            sc->kls_is_kla = (uint8_t)kls_same;
+        }
     }
 
     /* Transition distance from the profile (extended at the end speed). */
@@ -987,7 +1001,12 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
         tr->target_lane = -1;
         return;
     }
-    (void)cormp_build_trajectory(p, w, sc, m, target, lat != NULL ? lat->t_lat_s : p->lc_duration_s);
+    if (m == CORMP_M_KLS && sc->kls_is_kla && sc->traj[CORMP_M_KLA].target_lane == target) {
+        /* the same profile from the same state on the same path: KLA's trajectory */
+        *tr = sc->traj[CORMP_M_KLA];
+    } else {
+        (void)cormp_build_trajectory(p, w, sc, m, target, lat != NULL ? lat->t_lat_s : p->lc_duration_s);
+    }
     ev->target_lane_rel = w->lane[target].rel_index;
     ev->target_speed_mps = tr->v[n - 1];
     ev->accel_mps2 = tr->a[0];
