@@ -175,11 +175,16 @@ static cormp_status_t fail(char *err, size_t errlen, const char *fmt, ...) __att
 static cormp_status_t fail(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;
-    va_start(ap, fmt);
-    if (err != NULL && errlen > 0) {
-        /* a diagnostic cut at errlen still says what is wrong */
-        (void)vsnprintf(err, errlen, fmt, ap);
+    if (err == NULL || errlen == 0) {
+        return CORMP_ERR_CONFIG;
     }
+    va_start(ap, fmt);
+    /* A diagnostic cut at errlen still says what is wrong. The NOLINT: a
+     * false positive of clang-tidy 14 when one run analyses this file twice
+     * (it is compiled for cormpd and for the config fuzz harness, two
+     * compile-database entries): the second pass no longer recognises
+     * va_start. Each entry alone is clean. */
+    (void)vsnprintf(err, errlen, fmt, ap); // NOLINT(clang-analyzer-valist.Uninitialized)
     va_end(ap);
     return CORMP_ERR_CONFIG;
 }

@@ -58,7 +58,11 @@ static void build_options(void)
             len = sizeof g_optname[i] - 1; /* not reached: keys are under 60 characters (tests/daemon) */
         }
         for (j = 0; j < len; j++) {
-            g_optname[i][j] = key[j] == '_' ? '-' : key[j];
+            char ch = key[j];
+            if (ch == '_') {
+                ch = '-';
+            }
+            g_optname[i][j] = ch;
         }
         g_optname[i][len] = '\0';
         g_opts[k].name = g_optname[i];
