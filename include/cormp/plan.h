@@ -129,6 +129,7 @@ typedef struct {
     double unc0_m;                /* sigma_k * pos_std_m */
     double vx, vy;                /* ground velocity in ego axes */
     double weight;                /* crowdedness weight: class weight * exist_prob */
+    double rss_rear_m, rss_front_m; /* its halves of the RSS distance as the rear / front car, at max(0, vx) */
     double xmin, xmax, ymin, ymax;/* bounds of the predicted centre over the horizon */
     double ctrl_x[CORMP_BEZIER_POINTS], ctrl_y[CORMP_BEZIER_POINTS]; /* predicted Bezier */
     double x[CORMP_MAX_SAMPLES], y[CORMP_MAX_SAMPLES]; /* centre at t = k * dt */

@@ -59,29 +59,6 @@ static int crossing_forbidden(uint8_t mark)
     return mark == CORMP_MARK_SOLID || mark == CORMP_MARK_DOUBLE || mark == CORMP_MARK_ROAD_EDGE;
 }
 
-static inline double rss(const cormp_params_t *p, double v_rear, double v_front)
-{
-    double rho = p->rss_response_s;
-    double vr = v_rear + rho * p->rss_accel_max_mps2;
-    double d = v_rear * rho + 0.5 * p->rss_accel_max_mps2 * rho * rho + vr * vr / (2.0 * p->rss_brake_min_mps2) -
-               v_front * v_front / (2.0 * p->rss_brake_max_mps2);
-    return d > 0.0 ? d : 0.0;
-}
-
-/* The two halves of rss(): d = rss_rear(v_rear) - rss_front(v_front),
- * clamped at 0, with the same operations in the same order (so tabulating
- * one half gives the same bits). */
-static inline double rss_rear(const cormp_params_t *p, double v_rear)
-{
-    double rho = p->rss_response_s;
-    double vr = v_rear + rho * p->rss_accel_max_mps2;
-    return v_rear * rho + 0.5 * p->rss_accel_max_mps2 * rho * rho + vr * vr / (2.0 * p->rss_brake_min_mps2);
-}
-static inline double rss_front(const cormp_params_t *p, double v_front)
-{
-    return v_front * v_front / (2.0 * p->rss_brake_max_mps2);
-}
-
 double cormp_rss_distance(const cormp_params_t *p, double v_rear, double v_front)
 {
     double rho = p->rss_response_s;
@@ -810,13 +787,14 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double t = (double)k * p->dt_s;
         g_unc[k] = p->growth_mps * t;
         g_lat[k] = cormp_min(g_unc[k], p->growth_lat_max_m);
-        rr_ego[k] = rss_rear(p, tr->v[k]);
-        rf_ego[k] = rss_front(p, tr->v[k]);
+        rr_ego[k] = cormp_rss_rear(p, tr->v[k]);
+        rf_ego[k] = cormp_rss_front(p, tr->v[k]);
     }
     for (k = 0; k <= PATH_TAB; k++) { /* meeting points lie on the path beyond the horizon too */
         ylo = cormp_min(ylo, path.tab[k]);
         yhi = cormp_max(yhi, path.tab[k]);
     }
+    const double rr_hi = cormp_rss_rear(p, v_hi), rf_lo = cormp_rss_front(p, v_lo);
     /* Objects laterally within reach, nearest first (insertion sort). */
     for (i = 0; i < (int)sc->n_pred; i++) {
         const cormp_pred_t *pr = &sc->pred[i];
@@ -850,10 +828,10 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         /* Longitudinal bounds beyond which a sample adds nothing: mu_lon = 1
          * (gap over the largest RSS distance in play), TTC above its limit,
          * no overlap. */
-        double vo = cormp_max(0.0, pr->vx);
-        double rr_obj = rss_rear(p, vo), rf_obj = rss_front(p, vo);
-        double far_ahead = cormp_max(rss(p, v_hi, vo), p->ttc_min_s * (v_hi - pr->vx));
-        double far_behind = cormp_max(rss(p, vo, v_lo), p->ttc_min_s * (pr->vx - v_lo));
+        double rr_obj = pr->rss_rear_m, rf_obj = pr->rss_front_m;
+        /* rss(v_hi, vo) and rss(vo, v_lo) from their halves */
+        double far_ahead = cormp_max(cormp_max(rr_hi - rf_obj, 0.0), p->ttc_min_s * (v_hi - pr->vx));
+        double far_behind = cormp_max(cormp_max(rr_obj - rf_lo, 0.0), p->ttc_min_s * (pr->vx - v_lo));
         far_ahead = cormp_max(far_ahead, p->inflate_lon_m) + unc_max;
         far_behind = cormp_max(far_behind, p->inflate_lon_m) + unc_max;
         /* whole object out of reach along x over the horizon */
@@ -876,7 +854,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
          * test below would skip). */
         double step_x = n > 1 ? (pr->x[n - 1] - pr->x[0]) / (double)(n - 1) : 0.0;
         double rate = cormp_max(fabs(step_x - ds_lo), fabs(step_x - ds_hi)) * 1.001 + 1e-6;
-        double inv_rate = 0.999 / rate;
+        double inv_rate = 0.0; /* 0.999 / rate, when first needed */
         double far_max = cormp_max(far_ahead, far_behind) + 1e-6;
         for (k = 0; k < n; k++) {
             double dx = pr->x[k] - tr->s[k];
@@ -885,6 +863,9 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             if (lonc > (dx > 0.0 ? far_ahead : far_behind)) {
                 double slack = lonc - far_max;
                 if (slack > rate) {
+                    if (inv_rate == 0.0) {
+                        inv_rate = 0.999 / rate;
+                    }
                     k += (int)cormp_min(slack * inv_rate, (double)n);
                 }
                 continue;

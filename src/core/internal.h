@@ -32,6 +32,21 @@ static inline double cormp_min(double a, double b) { return a < b ? a : b; }
 static inline double cormp_max(double a, double b) { return a > b ? a : b; }
 static inline double cormp_abs(double a) { return a < 0.0 ? -a : a; }
 
+/* The two halves of the RSS distance of identification.c:
+ * d = max(0, cormp_rss_rear(v_rear) - cormp_rss_front(v_front)), the same
+ * operations in the same order as one expression (so tabulated halves give
+ * the same bits). */
+static inline double cormp_rss_rear(const cormp_params_t *p, double v_rear)
+{
+    double rho = p->rss_response_s;
+    double vr = v_rear + rho * p->rss_accel_max_mps2;
+    return v_rear * rho + 0.5 * p->rss_accel_max_mps2 * rho * rho + vr * vr / (2.0 * p->rss_brake_min_mps2);
+}
+static inline double cormp_rss_front(const cormp_params_t *p, double v_front)
+{
+    return v_front * v_front / (2.0 * p->rss_brake_max_mps2);
+}
+
 /* ---- lanes (recognition.c) ---- */
 /* Centre line at x (the polynomial evaluated at x clamped to the lane's
  * span), its slope and second derivative. Inline: called per sample. */

@@ -116,6 +116,8 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
     pr->vx = o->vx_mps;
     pr->vy = o->vy_mps;
     pr->weight = class_weight(o->cls) * o->exist_prob;
+    pr->rss_rear_m = cormp_rss_rear(p, cormp_max(0.0, o->vx_mps));
+    pr->rss_front_m = cormp_rss_front(p, cormp_max(0.0, o->vx_mps));
     pr->stopped = (uint8_t)(hypot(o->vx_mps, o->vy_mps) < CORMP_STOPPED_MPS);
     for (k = 0; k < CORMP_BEZIER_POINTS; k++) {
         pr->ctrl_x[k] = o->x_m + D * (double)k / 3.0;
