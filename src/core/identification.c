@@ -856,10 +856,12 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double rate = cormp_max(fabs(step_x - ds_lo), fabs(step_x - ds_hi)) * 1.001 + 1e-6;
         double inv_rate = 0.0; /* 0.999 / rate, when first needed */
         double far_max = cormp_max(far_ahead, far_behind) + 1e-6;
-        for (k = 0; k < n; k++) {
-            double dx = pr->x[k] - tr->s[k];
-            double lonc = fabs(dx) - pr->hx - hx_e;
-            double unc, ulat, lat_m, latc, lat_meet, mu_lat;
+        k = -1;
+        while (k < n - 1) { /* a while loop: the skip below moves k on */
+            double dx, lonc, unc, ulat, lat_m, latc, lat_meet, mu_lat;
+            k++;
+            dx = pr->x[k] - tr->s[k];
+            lonc = fabs(dx) - pr->hx - hx_e;
             if (lonc > (dx > 0.0 ? far_ahead : far_behind)) {
                 double slack = lonc - far_max;
                 if (slack > rate) {
