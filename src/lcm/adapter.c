@@ -12,21 +12,10 @@
 
 /* Plausibility bounds: a message the adapter accepts must give a world the
  * core accepts (cormp_world_check), or the planner falls back every cycle
- * while STATUS counts no rejection. The lane bounds are the core's public
- * constants (world.h). The others are literals in the core's validation
- * (src/core/validate.c), mirrored here exactly until the core exports them;
- * the adapter tests and the fuzz harnesses check the two agree. */
-#define MAX_EGO_SPEED_MPS 100.0
-#define MAX_EGO_LENGTH_M 30.0
-#define MAX_EGO_WIDTH_M 5.0
-#define MAX_EGO_HEADING_RAD 3.2
-#define MAX_EGO_ACCEL_MPS2 50.0
-#define MAX_LAT_OFFSET_M 20.0
-#define MAX_OBJ_LENGTH_M 50.0
-#define MAX_OBJ_WIDTH_M 10.0
-#define MAX_POS_STD_M 50.0
-#define MAX_COORD_M 1e4 /* objects, lane ends, stop lines, crosswalks */
-#define MAX_OBJ_SPEED_MPS 150.0
+ * while STATUS counts no rejection. The checks below use the core's public
+ * bounds (world.h) and give each rejection its reason; after them every
+ * converted element also goes through the core's own per-element check
+ * (plan.h), so a bound the core adds later cannot be missed here. */
 
 static const char *const k_default_names[CORMP_N_CHANNELS] = {
     "CORMP_EGO", "CORMP_OBJECTS", "CORMP_ROAD", "CORMP_SIGNALS", "CORMP_ROUTE", "CORMP_COMMAND",
@@ -201,6 +190,87 @@ int cormp_adapter_channel_of(const cormp_adapter_t *ad, const char *channel_name
     return -1;
 }
 
+/* ---- conversion of a message element into the core's element ---- */
+
+static void conv_ego(const cormp_ego_msg_t *m, cormp_ego_t *d)
+{
+    memset(d, 0, sizeof *d);
+    d->speed_mps = m->speed_mps;
+    d->accel_mps2 = m->accel_mps2;
+    d->yaw_rate_rps = m->yaw_rate_rps;
+    d->lat_offset_m = m->lat_offset_m;
+    d->heading_rad = m->heading_rad;
+    d->length_m = m->length_m;
+    d->width_m = m->width_m;
+}
+
+static void conv_object(const cormp_object_msg_t *o, cormp_object_t *d)
+{
+    memset(d, 0, sizeof *d);
+    d->id = (uint32_t)o->id;
+    d->cls = (uint8_t)o->cls;
+    d->x_m = o->x_m;
+    d->y_m = o->y_m;
+    d->heading_rad = o->heading_rad;
+    d->vx_mps = o->vx_mps;
+    d->vy_mps = o->vy_mps;
+    d->length_m = o->length_m;
+    d->width_m = o->width_m;
+    d->exist_prob = o->exist_prob;
+    d->pos_std_m = o->pos_std_m;
+}
+
+static void conv_lane(const cormp_lane_msg_t *l, cormp_lane_t *d)
+{
+    int k;
+    memset(d, 0, sizeof *d);
+    d->id = l->id;
+    d->rel_index = l->rel_index;
+    for (k = 0; k < 4; k++) {
+        d->c[k] = l->c[k];
+    }
+    d->x_start_m = l->x_start_m;
+    d->x_end_m = l->x_end_m;
+    d->width_m = l->width_m;
+    d->mark_left = (uint8_t)l->mark_left;
+    d->mark_right = (uint8_t)l->mark_right;
+    d->speed_limit_mps = l->speed_limit_mps;
+    d->type = (uint8_t)l->type;
+    d->restricted = (uint8_t)l->restricted;
+}
+
+static void conv_light(const cormp_light_msg_t *m, cormp_light_t *d)
+{
+    memset(d, 0, sizeof *d);
+    d->lane_id = m->lane_id;
+    d->state = (uint8_t)m->state;
+    d->stop_line_x_m = m->stop_line_x_m;
+}
+
+static void conv_crosswalk(const cormp_crosswalk_msg_t *m, cormp_crosswalk_t *d)
+{
+    memset(d, 0, sizeof *d);
+    d->x_near_m = m->x_near_m;
+    d->x_far_m = m->x_far_m;
+    d->y_right_m = m->y_right_m;
+    d->y_left_m = m->y_left_m;
+}
+
+/* The reason for a status of the core's per-element checks. */
+static int core_reason(cormp_status_t st)
+{
+    switch (st) {
+    case CORMP_OK:
+        return -1; /* RX_OK */
+    case CORMP_ERR_NOT_FINITE:
+        return CORMP_RX_NOT_FINITE;
+    case CORMP_ERR_ENUM:
+        return CORMP_RX_ENUM;
+    default:
+        return CORMP_RX_RANGE;
+    }
+}
+
 /* ---- validation helpers: each returns a cormp_rx_reason_t, or -1 if fine ---- */
 
 #define RX_OK (-1)
@@ -223,13 +293,17 @@ static int check_ego(const cormp_ego_msg_t *m)
     if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) {
         return CORMP_RX_NOT_FINITE;
     }
-    if (m->speed_mps < 0.0 || m->speed_mps > MAX_EGO_SPEED_MPS || m->length_m <= 0.0 ||
-        m->length_m > MAX_EGO_LENGTH_M || m->width_m <= 0.0 || m->width_m > MAX_EGO_WIDTH_M ||
-        fabs(m->heading_rad) > MAX_EGO_HEADING_RAD || fabs(m->accel_mps2) > MAX_EGO_ACCEL_MPS2 ||
-        fabs(m->lat_offset_m) > MAX_LAT_OFFSET_M) {
+    if (m->speed_mps < 0.0 || m->speed_mps > CORMP_EGO_SPEED_MAX_MPS || m->length_m <= 0.0 ||
+        m->length_m > CORMP_EGO_LENGTH_MAX_M || m->width_m <= 0.0 || m->width_m > CORMP_EGO_WIDTH_MAX_M ||
+        fabs(m->heading_rad) > CORMP_EGO_HEADING_MAX_RAD || fabs(m->accel_mps2) > CORMP_EGO_ACCEL_MAX_MPS2 ||
+        fabs(m->lat_offset_m) > CORMP_EGO_LAT_OFFSET_MAX_M) {
         return CORMP_RX_RANGE;
     }
-    return RX_OK;
+    {
+        cormp_ego_t e;
+        conv_ego(m, &e);
+        return core_reason(cormp_ego_check(&e));
+    }
 }
 
 static int check_object(const cormp_object_msg_t *o)
@@ -242,13 +316,17 @@ static int check_object(const cormp_object_msg_t *o)
     if (o->cls < 0 || o->cls >= CORMP_CLASS_COUNT) {
         return CORMP_RX_ENUM;
     }
-    if (o->id < 0 || o->length_m <= 0.0 || o->length_m > MAX_OBJ_LENGTH_M || o->width_m <= 0.0 ||
-        o->width_m > MAX_OBJ_WIDTH_M || o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 ||
-        o->pos_std_m > MAX_POS_STD_M || fabs(o->x_m) > MAX_COORD_M || fabs(o->y_m) > MAX_COORD_M ||
-        fabs(o->vx_mps) > MAX_OBJ_SPEED_MPS || fabs(o->vy_mps) > MAX_OBJ_SPEED_MPS) {
+    if (o->id < 0 || o->length_m <= 0.0 || o->length_m > CORMP_OBJ_LENGTH_MAX_M || o->width_m <= 0.0 ||
+        o->width_m > CORMP_OBJ_WIDTH_MAX_M || o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 ||
+        o->pos_std_m > CORMP_OBJ_POS_STD_MAX_M || fabs(o->x_m) > CORMP_COORD_MAX_M || fabs(o->y_m) > CORMP_COORD_MAX_M ||
+        fabs(o->vx_mps) > CORMP_OBJ_SPEED_MAX_MPS || fabs(o->vy_mps) > CORMP_OBJ_SPEED_MAX_MPS) {
         return CORMP_RX_RANGE;
     }
-    return RX_OK;
+    {
+        cormp_object_t d;
+        conv_object(o, &d);
+        return core_reason(cormp_object_check(&d));
+    }
 }
 
 static int check_objects(const cormp_objects_msg_t *m)
@@ -284,12 +362,16 @@ static int check_lane(const cormp_lane_msg_t *l)
     }
     if (l->width_m < CORMP_LANE_WIDTH_MIN_M || l->width_m > CORMP_LANE_WIDTH_MAX_M ||
         l->speed_limit_mps < CORMP_SPEED_LIMIT_MIN_MPS || l->speed_limit_mps > CORMP_SPEED_LIMIT_MAX_MPS ||
-        !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > MAX_COORD_M || fabs(l->x_end_m) > MAX_COORD_M ||
+        !(l->x_start_m < l->x_end_m) || fabs(l->x_start_m) > CORMP_COORD_MAX_M || fabs(l->x_end_m) > CORMP_COORD_MAX_M ||
         fabs(l->c[0]) > CORMP_LANE_C0_MAX || fabs(l->c[1]) > CORMP_LANE_C1_MAX || fabs(l->c[2]) > CORMP_LANE_C2_MAX ||
         fabs(l->c[3]) > CORMP_LANE_C3_MAX || l->rel_index < -CORMP_MAX_LANES || l->rel_index > CORMP_MAX_LANES) {
         return CORMP_RX_RANGE;
     }
-    return RX_OK;
+    {
+        cormp_lane_t d;
+        conv_lane(l, &d);
+        return core_reason(cormp_lane_check(&d));
+    }
 }
 
 static int check_road(const cormp_road_msg_t *m)
@@ -324,8 +406,17 @@ static int check_signals(const cormp_signals_msg_t *m)
         if (m->light[i].state < 0 || m->light[i].state >= CORMP_LIGHT_COUNT) {
             return CORMP_RX_ENUM;
         }
-        if (fabs(m->light[i].stop_line_x_m) > MAX_COORD_M) {
+        if (fabs(m->light[i].stop_line_x_m) > CORMP_COORD_MAX_M) {
             return CORMP_RX_RANGE;
+        }
+        {
+            cormp_light_t d;
+            int r;
+            conv_light(&m->light[i], &d);
+            r = core_reason(cormp_light_check(&d));
+            if (r != RX_OK) {
+                return r;
+            }
         }
     }
     for (i = 0; i < m->n_crosswalk; i++) {
@@ -334,9 +425,19 @@ static int check_signals(const cormp_signals_msg_t *m)
         if (!finite_all(v, 4)) {
             return CORMP_RX_NOT_FINITE;
         }
-        if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m) || fabs(c->x_near_m) > MAX_COORD_M ||
-            fabs(c->x_far_m) > MAX_COORD_M || fabs(c->y_right_m) > MAX_COORD_M || fabs(c->y_left_m) > MAX_COORD_M) {
+        if (!(c->x_near_m < c->x_far_m) || !(c->y_right_m < c->y_left_m) || fabs(c->x_near_m) > CORMP_COORD_MAX_M ||
+            fabs(c->x_far_m) > CORMP_COORD_MAX_M || fabs(c->y_right_m) > CORMP_COORD_MAX_M ||
+            fabs(c->y_left_m) > CORMP_COORD_MAX_M) {
             return CORMP_RX_RANGE;
+        }
+        {
+            cormp_crosswalk_t d;
+            int r;
+            conv_crosswalk(c, &d);
+            r = core_reason(cormp_crosswalk_check(&d));
+            if (r != RX_OK) {
+                return r;
+            }
         }
     }
     return RX_OK;
@@ -381,13 +482,7 @@ static int check_command(const cormp_command_msg_t *m)
 
 static void take_ego(cormp_adapter_t *ad, const cormp_ego_msg_t *m)
 {
-    ad->ego.speed_mps = m->speed_mps;
-    ad->ego.accel_mps2 = m->accel_mps2;
-    ad->ego.yaw_rate_rps = m->yaw_rate_rps;
-    ad->ego.lat_offset_m = m->lat_offset_m;
-    ad->ego.heading_rad = m->heading_rad;
-    ad->ego.length_m = m->length_m;
-    ad->ego.width_m = m->width_m;
+    conv_ego(m, &ad->ego);
     ad->odom_x_m = m->odom_x_m;
     ad->odom_y_m = m->odom_y_m;
     ad->odom_yaw_rad = m->odom_yaw_rad;
@@ -398,43 +493,17 @@ static void take_objects(cormp_adapter_t *ad, const cormp_objects_msg_t *m)
     int i;
     memset(ad->obj, 0, sizeof ad->obj);
     for (i = 0; i < m->n_obj; i++) {
-        const cormp_object_msg_t *o = &m->obj[i];
-        cormp_object_t *d = &ad->obj[i];
-        d->id = (uint32_t)o->id;
-        d->cls = (uint8_t)o->cls;
-        d->x_m = o->x_m;
-        d->y_m = o->y_m;
-        d->heading_rad = o->heading_rad;
-        d->vx_mps = o->vx_mps;
-        d->vy_mps = o->vy_mps;
-        d->length_m = o->length_m;
-        d->width_m = o->width_m;
-        d->exist_prob = o->exist_prob;
-        d->pos_std_m = o->pos_std_m;
+        conv_object(&m->obj[i], &ad->obj[i]);
     }
     ad->n_obj = (uint16_t)m->n_obj;
 }
 
 static void take_road(cormp_adapter_t *ad, const cormp_road_msg_t *m)
 {
-    int i, k;
+    int i;
     memset(ad->lane, 0, sizeof ad->lane);
     for (i = 0; i < m->n_lane; i++) {
-        const cormp_lane_msg_t *l = &m->lane[i];
-        cormp_lane_t *d = &ad->lane[i];
-        d->id = l->id;
-        d->rel_index = l->rel_index;
-        for (k = 0; k < 4; k++) {
-            d->c[k] = l->c[k];
-        }
-        d->x_start_m = l->x_start_m;
-        d->x_end_m = l->x_end_m;
-        d->width_m = l->width_m;
-        d->mark_left = (uint8_t)l->mark_left;
-        d->mark_right = (uint8_t)l->mark_right;
-        d->speed_limit_mps = l->speed_limit_mps;
-        d->type = (uint8_t)l->type;
-        d->restricted = (uint8_t)l->restricted;
+        conv_lane(&m->lane[i], &ad->lane[i]);
     }
     ad->n_lane = (uint16_t)m->n_lane;
 }
@@ -445,15 +514,10 @@ static void take_signals(cormp_adapter_t *ad, const cormp_signals_msg_t *m)
     memset(ad->light, 0, sizeof ad->light);
     memset(ad->crosswalk, 0, sizeof ad->crosswalk);
     for (i = 0; i < m->n_light; i++) {
-        ad->light[i].lane_id = m->light[i].lane_id;
-        ad->light[i].state = (uint8_t)m->light[i].state;
-        ad->light[i].stop_line_x_m = m->light[i].stop_line_x_m;
+        conv_light(&m->light[i], &ad->light[i]);
     }
     for (i = 0; i < m->n_crosswalk; i++) {
-        ad->crosswalk[i].x_near_m = m->crosswalk[i].x_near_m;
-        ad->crosswalk[i].x_far_m = m->crosswalk[i].x_far_m;
-        ad->crosswalk[i].y_right_m = m->crosswalk[i].y_right_m;
-        ad->crosswalk[i].y_left_m = m->crosswalk[i].y_left_m;
+        conv_crosswalk(&m->crosswalk[i], &ad->crosswalk[i]);
     }
     ad->n_light = (uint16_t)m->n_light;
     ad->n_crosswalk = (uint16_t)m->n_crosswalk;
