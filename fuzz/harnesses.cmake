@@ -27,11 +27,6 @@ function(cormp_fuzz_harnesses suffix extra_src link_opts)
   add_executable(fuzz_config${suffix} ${CORMP_FUZZ_DIR}/fuzz_config.c ${common}
                  ${PROJECT_SOURCE_DIR}/src/daemon/config.c)
   target_include_directories(fuzz_config${suffix} PRIVATE ${PROJECT_SOURCE_DIR}/src/daemon)
-  if(CMAKE_C_COMPILER_ID MATCHES "Clang")
-    # config.c's error helper passes a va_list format on (see the gates' findings)
-    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/daemon/config.c PROPERTIES
-                                COMPILE_OPTIONS -Wno-format-nonliteral)
-  endif()
   target_link_libraries(fuzz_config${suffix} PRIVATE PkgConfig::CORMP_FUZZ_INIH)
   add_executable(fuzz_eventlog${suffix} ${CORMP_FUZZ_DIR}/fuzz_eventlog.c ${common}
                  ${PROJECT_SOURCE_DIR}/tools/replay/eventlog.c)
