@@ -64,6 +64,21 @@ static void test_defaults_are_valid(void **state)
     assert_int_equal(cfg.adapter.stale_us[CORMP_CH_SIGNALS], 500000);
 }
 
+/* Every planner parameter is a key, including the commitment timeout and
+ * the cap on the lateral growth of the collision margin. */
+static void test_commitment_timeout_and_lateral_growth_are_keys(void **state)
+{
+    (void)state;
+    assert_int_equal(load_text("[planner]\nlc_timeout_factor = 3\ngrowth_lat_max_m = 0.25\n"), CORMP_OK);
+    assert_true(cfg.params.lc_timeout_factor == 3.0);
+    assert_true(cfg.params.growth_lat_max_m == 0.25);
+    assert_int_equal(cormpd_config_check(&cfg, err, sizeof err), CORMP_OK);
+    /* out of the planner's range [1, 10]: refused by the check, naming the key */
+    assert_int_equal(load_text("[planner]\nlc_timeout_factor = 0.5\n"), CORMP_OK);
+    assert_int_equal(cormpd_config_check(&cfg, err, sizeof err), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "lc_timeout_factor"));
+}
+
 static void test_example_config_matches_defaults(void **state)
 {
     cormpd_config_t def;
@@ -230,6 +245,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         T(test_defaults_are_valid),
         T(test_example_config_matches_defaults),
+        T(test_commitment_timeout_and_lateral_growth_are_keys),
         T(test_file_sets_keys),
         T(test_unknown_key_names_line),
         T(test_unknown_section_and_misplaced_key),
