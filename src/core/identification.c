@@ -201,9 +201,9 @@ static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, cons
  * where the ego's path meets it (the path's y where the ego's front reaches
  * the object's rear), or any object in a lane change's target lane. Returns 1
  * and fills gap and speed. */
-static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, const cormp_traj_t *tr,
-                   const path_t *path, int lateral, const uint8_t *idx, int nc, int k, double s, double *gap,
-                   double *vl)
+static inline int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+                          const cormp_traj_t *tr, const path_t *path, int lateral, const uint8_t *idx, int nc, int k,
+                          double s, double *gap, double *vl)
 {
     int c, found = 0;
     double hx_e = 0.5 * w->ego.length_m, hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
@@ -218,6 +218,9 @@ static int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_
             continue;
         }
         g = dx - pr->hx - hx_e;
+        if (found && g >= *gap) {
+            continue; /* not nearer than the lead found: its lateral test cannot change the result */
+        }
         if (!(lateral && (pr->lane == tr->target_lane || pr->lane_end == tr->target_lane))) {
             /* Where the ego's front meets the object's rear (s + g) the test
              * does not depend on s: on the shared keep-lane path it is
