@@ -27,7 +27,7 @@ vg=(valgrind -q --error-exitcode=97 --leak-check=full --show-leak-kinds=definite
     --errors-for-leak-kinds=definite,indirect,possible --track-origins=yes --suppressions="$supp")
 
 # One line per selected test (ELF commands only), sourced by run.sh:
-#   runtest NAME WORKDIR [VAR=VALUE...] -- ARGV...
+#   runtest NAME WORKDIR [--pass=REGEX...] [--will-fail] [VAR=VALUE...] -- ARGV...
 ctest --test-dir "$build" --show-only=json-v1 2>/dev/null | python3 -c '
 import json, re, shlex, sys
 rx, skip = re.compile(sys.argv[1]), re.compile(sys.argv[2])
@@ -42,7 +42,11 @@ for t in json.load(sys.stdin)["tests"]:
     except OSError:
         continue
     props = {p["name"]: p["value"] for p in t.get("properties", [])}
-    words = [t["name"], props.get("WORKING_DIRECTORY", ".")] + props.get("ENVIRONMENT", []) + ["--"] + cmd
+    # the pass criteria of ctest: PASS_REGULAR_EXPRESSION on the output, WILL_FAIL
+    crit = ["--pass=" + r for r in props.get("PASS_REGULAR_EXPRESSION", [])]
+    if props.get("WILL_FAIL"):
+        crit.append("--will-fail")
+    words = [t["name"], props.get("WORKING_DIRECTORY", ".")] + crit + props.get("ENVIRONMENT", []) + ["--"] + cmd
     print("runtest " + " ".join(shlex.quote(w) for w in words))
 ' "$regex" "$skip" >"$logs/tests.sh"
 
@@ -52,13 +56,29 @@ cat >"$logs/run.sh" <<'RUN'
 fail=0; n=0
 runtest() {
   local name=$1 wd=$2; shift 2
-  local envv=()
-  while [ "$1" != "--" ]; do envv+=("$1"); shift; done
+  local envv=() pass=() will_fail=0
+  while [ "$1" != "--" ]; do
+    case $1 in
+      --pass=*) pass+=("${1#--pass=}") ;;
+      --will-fail) will_fail=1 ;;
+      *) envv+=("$1") ;;
+    esac
+    shift
+  done
   shift
   n=$((n + 1))
   local start=$(date +%s)
   (cd "$wd" && env "${envv[@]}" "${VG[@]}" --log-file="$LOGS/$name.log" "$@" >"$LOGS/$name.out" 2>&1)
   local rc=$?
+  # memcheck errors (97) always fail; otherwise the test's own ctest criteria
+  if [ $rc -ne 97 ]; then
+    if [ ${#pass[@]} -gt 0 ]; then
+      rc=1
+      for r in "${pass[@]}"; do grep -qE -- "$r" "$LOGS/$name.out" && rc=0; done
+    elif [ $will_fail = 1 ]; then
+      [ $rc -ne 0 ] && rc=0 || rc=1
+    fi
+  fi
   if [ $rc -eq 0 ]; then
     printf '  %-36s ok   (%ss)\n' "$name" $(( $(date +%s) - start ))
   else
