@@ -32,8 +32,11 @@ for h in "${harnesses[@]}"; do
   log="$build/fuzz-$h.log"
   # -timeout: one input taking over 10 s is a hang; -rss_limit_mb bounds memory;
   # detect_leaks is on by default with ASan; -error_exitcode for a clear status.
+  # CORMP_FUZZ_SEED fixes libFuzzer's random seed (CI: a reproducible run);
+  # unset, every run explores from a new seed.
+  seed=(); [ -n "${CORMP_FUZZ_SEED:-}" ] && seed=(-seed="$CORMP_FUZZ_SEED")
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$bin" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -error_exitcode=77 \
+    "$bin" "${seed[@]}" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -error_exitcode=77 \
     -artifact_prefix="$crashes/" -print_final_stats=1 "$work" "$here/fuzz/corpus/$h" >"$log" 2>&1
   rc=$?
   execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')
