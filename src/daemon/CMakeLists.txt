@@ -21,5 +21,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cormpd.service DESTINATION lib/systemd
 add_executable(cormpd-bench bench.c)
 target_link_libraries(cormpd-bench PRIVATE cormp_lcm cormp_core ${LCM_LIBRARY} cormp_warnings)
 add_dependencies(cormpd-bench cormpd)
-# Not installed: a measuring harness that starts the daemon under test (fork + execv,
+# Not installed: a measuring harness that starts the daemon under test (fork + execvp,
 # fixed argv, no shell); the installed programs start no other program.
