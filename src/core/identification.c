@@ -728,6 +728,23 @@ static double ttc_of(double gap, double c, double d)
     return (c - sqrt(disc)) / d;
 }
 
+/* Reach along x of one side of an object (ahead or behind), given what the
+ * pass has found so far: a sample whose longitudinal clearance exceeds it
+ * cannot change any result. No overlap (clearance >= inflate_lon + unc), TTC
+ * not below ttc_min (TTC >= clearance / closing and closing <= c), mu_lon not
+ * below safety (gap >= clearance - unc_max and RSS distance <= d). The
+ * relative and absolute slacks absorb rounding; the TTC's is wider because
+ * ttc_of's (c - sqrt(c^2 - 2 d gap)) / d cancels when d gap << c^2. Never
+ * above `far`, the bound without these results (mu_lon = 1, TTC above its
+ * limit), so a sample skipped here changes neither a value nor a decision. */
+static inline double reach_of(double d, double c, double safety, double ttc_min, double inflate_lon, double unc_max,
+                              double far)
+{
+    double r = cormp_max(safety * d * (1.0 + 1e-9), ttc_min * c * (1.0 + 1e-3));
+    r = cormp_max(r, inflate_lon) + unc_max + 1e-9;
+    return cormp_min(r, far);
+}
+
 /* One pass over the predicted objects: collision, TTC, min gap and the
  * safety resource (evaluation.c documents its formula). Objects whose whole
  * sweep stays laterally clear of the ego's sweep by more than the largest
@@ -837,8 +854,18 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double far_behind = cormp_max(cormp_max(rr_obj - rf_lo, 0.0), p->ttc_min_s * (pr->vx - v_lo));
         far_ahead = cormp_max(far_ahead, p->inflate_lon_m) + unc_max;
         far_behind = cormp_max(far_behind, p->inflate_lon_m) + unc_max;
+        /* The same bounds tightened by the safety, TTC and gap found so far
+         * (over the objects before this one, nearest first; fixed for this
+         * object, which keeps the sample loop as lean as before). Ahead, a
+         * clearance not below the min gap cannot lower it either. */
+        const double d_a = cormp_max(rr_hi - rf_obj, 0.0), d_b = cormp_max(rr_obj - rf_lo, 0.0);
+        const double c_a = v_hi - pr->vx, c_b = pr->vx - v_lo;
+        const double thr_a = cormp_min(far_ahead, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
+                                                               far_ahead),
+                                                      gap_min));
+        const double thr_b = reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind);
         /* whole object out of reach along x over the horizon */
-        if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > far_ahead || 0.0 - pr->xmax - pr->hx - hx_e > far_behind) {
+        if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > thr_a || 0.0 - pr->xmax - pr->hx - hx_e > thr_b) {
             continue;
         }
         /* Side by side now, laterally clear by less than the margin (dense
@@ -858,14 +885,14 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double step_x = n > 1 ? (pr->x[n - 1] - pr->x[0]) / (double)(n - 1) : 0.0;
         double rate = cormp_max(fabs(step_x - ds_lo), fabs(step_x - ds_hi)) * 1.001 + 1e-6;
         double inv_rate = 0.0; /* 0.999 / rate, when first needed */
-        double far_max = cormp_max(far_ahead, far_behind) + 1e-6;
+        const double far_max = cormp_max(thr_a, thr_b) + 1e-6;
         k = -1;
         while (k < n - 1) { /* a while loop: the skip below moves k on */
             double dx, lonc, unc, ulat, lat_m, latc, lat_meet, mu_lat;
             k++;
             dx = pr->x[k] - tr->s[k];
             lonc = fabs(dx) - pr->hx - hx_e;
-            if (lonc > (dx > 0.0 ? far_ahead : far_behind)) {
+            if (lonc > (dx > 0.0 ? thr_a : thr_b)) {
                 double slack = lonc - far_max;
                 if (slack > rate) {
                     if (inv_rate == 0.0) {
