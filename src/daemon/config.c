@@ -230,6 +230,21 @@ static int parse_long(const char *s, long *out)
     return 1;
 }
 
+/* An integer key: a whole number within [lo, hi], else an error naming the key. */
+static cormp_status_t set_int(const char *key, const char *value, long lo, long hi, int *dst, char *err,
+                              size_t errlen)
+{
+    long l;
+    if (!parse_long(value, &l)) {
+        return fail(err, errlen, "%s: '%s' is not an integer", key, value);
+    }
+    if (l < lo || l > hi) {
+        return fail(err, errlen, "%s: %ld is out of range [%ld, %ld]", key, l, lo, hi);
+    }
+    *dst = (int)l;
+    return CORMP_OK;
+}
+
 static int parse_bool(const char *s, uint8_t *out)
 {
     static const char *const yes[] = {"1", "true", "yes", "on"};
@@ -326,7 +341,6 @@ cormp_status_t cormpd_config_set(cormpd_config_t *c, const char *section, const 
 {
     const cfg_key_t *k;
     double d;
-    long l;
     uint8_t b;
 
     if (c == NULL || key == NULL || value == NULL) {
@@ -386,28 +400,14 @@ cormp_status_t cormpd_config_set(cormpd_config_t *c, const char *section, const 
         copy_str(c->url, sizeof c->url, value);
         return CORMP_OK;
     case K_QUEUE:
-        if (!parse_long(value, &l)) {
-            return fail(err, errlen, "%s: '%s' is not an integer", key, value);
-        }
-        if (l < 1 || l > 100000) {
-            return fail(err, errlen, "%s: %ld is out of range [1, 100000]", key, l);
-        }
-        c->queue_capacity = (int)l;
-        return CORMP_OK;
+        return set_int(key, value, 1, 100000, &c->queue_capacity, err, errlen);
     case K_ENGAGED:
         if (!parse_bool(value, &c->start_engaged)) {
             return fail(err, errlen, "%s: '%s' is not true or false", key, value);
         }
         return CORMP_OK;
     case K_RT_PRIO:
-        if (!parse_long(value, &l)) {
-            return fail(err, errlen, "%s: '%s' is not an integer", key, value);
-        }
-        if (l < 0 || l > 99) {
-            return fail(err, errlen, "%s: %ld is out of range [0, 99]", key, l);
-        }
-        c->rt_priority = (int)l;
-        return CORMP_OK;
+        return set_int(key, value, 0, 99, &c->rt_priority, err, errlen);
     case K_LOCK_MEM:
         if (!parse_bool(value, &c->lock_memory)) {
             return fail(err, errlen, "%s: '%s' is not true or false", key, value);
