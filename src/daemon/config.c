@@ -324,6 +324,28 @@ static int channel_name_ok(const char *s)
     return 1;
 }
 
+/* An LCM URL has no spaces; ';' after "= " would read back as a comment and a
+ * line longer than the INI reader's would be cut, so both are refused here
+ * rather than printed by --check-config in a form that does not load. */
+typedef char url_fits_one_ini_line[(sizeof "url = " + CORMPD_URL_LEN_MAX + 1 < INI_MAX_LINE &&
+                                    CORMPD_URL_LEN_MAX < CORMPD_URL_MAX)
+                                       ? 1
+                                       : -1];
+
+static int url_ok(const char *s)
+{
+    size_t i, n = strlen(s);
+    if (n == 0 || n > CORMPD_URL_LEN_MAX || s[0] == ';') {
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        if (s[i] < '!' || s[i] > '~') {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static const cfg_key_t *find_key(const char *section, const char *key)
 {
     int i;
@@ -394,8 +416,10 @@ cormp_status_t cormpd_config_set(cormpd_config_t *c, const char *section, const 
         }
         return CORMP_OK;
     case K_URL:
-        if (value[0] == '\0' || strlen(value) >= sizeof c->url) {
-            return fail(err, errlen, "%s: empty or longer than %d characters", key, CORMPD_URL_MAX - 1);
+        if (!url_ok(value)) {
+            return fail(err, errlen,
+                        "%s: '%.40s' must be 1 to %d printable characters without spaces, not starting with ';'",
+                        key, value, CORMPD_URL_LEN_MAX);
         }
         copy_str(c->url, sizeof c->url, value);
         return CORMP_OK;

@@ -22,6 +22,9 @@
 #include "cormp/cormp.h"
 
 #define CORMPD_URL_MAX 256
+/* Longest URL the configuration file takes: "url = " and the URL must fit
+ * one line of the INI reader, so that what --check-config prints loads again. */
+#define CORMPD_URL_LEN_MAX 160
 #define CORMPD_DEFAULT_URL "udpm://239.255.76.67:7667?ttl=0"
 
 typedef struct {

@@ -238,6 +238,38 @@ static void test_every_key_has_a_flag_name_and_help(void **state)
     assert_null(cormpd_config_key(n));
 }
 
+/* What --check-config prints is a file that loads to the same URL; URLs that
+ * could not be printed that way (a leading ';' reads back as a comment, a line
+ * longer than the INI reader's is cut) are refused when loaded. */
+static void test_url_round_trips_through_check_config(void **state)
+{
+    char text[512], printed[16384], url[CORMPD_URL_LEN_MAX + 2];
+    FILE *f;
+    (void)state;
+    memset(url, 'a', sizeof url);
+    memcpy(url, "memq://", 7);
+    url[CORMPD_URL_LEN_MAX] = '\0';
+    snprintf(text, sizeof text, "[lcm]\nurl=%s\n", url);
+    assert_int_equal(load_text(text), CORMP_OK);
+    f = fmemopen(printed, sizeof printed - 1, "w");
+    assert_non_null(f);
+    cormpd_config_print(&cfg, f);
+    assert_int_equal(fclose(f), 0);
+    cormpd_config_default(&cfg);
+    assert_int_equal(load_text(printed), CORMP_OK);
+    assert_string_equal(cfg.url, url);
+
+    url[CORMPD_URL_LEN_MAX] = 'a';
+    url[CORMPD_URL_LEN_MAX + 1] = '\0';
+    snprintf(text, sizeof text, "[lcm]\nurl=%s\n", url);
+    assert_int_equal(load_text(text), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "url: "));
+    assert_int_equal(load_text("[lcm]\nurl=;memq://\n"), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "not starting with ';'"));
+    assert_int_equal(load_text("[lcm]\nurl = memq:// x\n"), CORMP_ERR_CONFIG);
+    assert_non_null(strstr(err, "without spaces"));
+}
+
 #define T(f) cmocka_unit_test_setup(f, setup)
 
 int main(int argc, char **argv)
@@ -256,6 +288,7 @@ int main(int argc, char **argv)
         T(test_missing_file),
         T(test_non_regular_file_refused),
         T(test_every_key_has_a_flag_name_and_help),
+        T(test_url_round_trips_through_check_config),
     };
     if (argc < 2) {
         fprintf(stderr, "usage: %s EXAMPLE_INI\n", argv[0]);
