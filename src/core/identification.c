@@ -36,6 +36,9 @@
  * the ego's present offset from it, which decays) to the target lane centre:
  *   y(s) = yc0(s) + (1 - beta) off0 + beta (yct(s) - yc0(s)),   D = distance in lc_duration_s
  * (keep-lane maneuvers use the same curve with yct = yc0: the offset decays).
+ * When the ego already moves toward the target (centring, or a lane change
+ * under way that the vehicle executes faster than planned), D is shortened to
+ * 3 |dy| / |m0| (not below 40 %), where the cubic stops overshooting.
  * Lateral acceleration a_lat = v^2 |y''(s)| (small-slope curvature), which is
  * 6 dy / T^2 at the ends of a straight-road change plus v^2 times the lane
  * curvature. A lane change whose slope 1.5 dy / D exceeds CORMP_LC_SLOPE_MAX
@@ -531,6 +534,15 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
              * (0, off0, slope m0) to (D, 0, 0) does not overshoot when
              * |m0| <= 3 |off0| / D, so shorten D to that (not below 40 %). */
             D = cormp_max(cormp_min(D, 3.0 * fabs(path.off0) / fabs(path.m0)), 0.4 * D);
+        } else if (target_lane != sc->ego_lane) {
+            /* A lane change already under way (heading toward the target lane,
+             * lateral distance left dyt): the same bound, so that a change the
+             * vehicle executes faster than planned is continued from where it
+             * is instead of swinging past the target lane's centre. */
+            double dyt = cormp_lane_y(lt, 0.0);
+            if (path.m0 * dyt > 0.0) {
+                D = cormp_max(cormp_min(D, 3.0 * fabs(dyt) / fabs(path.m0)), 0.4 * D);
+            }
         }
     }
     tr->lc_dist_m = D;

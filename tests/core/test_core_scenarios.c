@@ -250,6 +250,52 @@ static void lane_change_aborted_when_a_fast_car_comes_up_then_retried(void **sta
     assert_true(min_clear > 0.5);
 }
 
+static double bezier_max(const double c[4])
+{
+    int j;
+    double hi = c[0];
+    for (j = 1; j <= 100; j++) {
+        double u = (double)j / 100.0, m = 1.0 - u;
+        hi = fmax(hi, m * m * m * c[0] + 3.0 * m * m * u * c[1] + 3.0 * m * u * u * c[2] + u * u * u * c[3]);
+    }
+    return hi;
+}
+
+/* A vehicle whose own controller changes lanes much faster than planned (a
+ * simulator's lateral controller does it in about 1.5 s, cormp plans
+ * lc_duration_s): each cycle it moves 0.5 m more than planned, heading
+ * 0.21 rad toward the target lane. The re-planned change continues from
+ * there without swinging past the target lane's centre (toward whatever is
+ * in the lane beyond, which then made the continuation infeasible and the
+ * change was aborted: a flip-flop), and it stays the decision. */
+static void lane_change_executed_faster_than_planned_is_continued_not_aborted(void **state)
+{
+    int i, m = -1;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 3, 20.0);
+    sim.v = 15.0;
+    add_obj(1, CORMP_CLASS_STATIC, 150.0, 0.0, 0.0, 0.0);
+    for (i = 0; i < 200 && out.lat_mode != CORMP_LAT_CHANGING; i++) {
+        m = cycle();
+    }
+    assert_int_equal(m, CORMP_M_CLL);
+    assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING);
+    for (i = 0; i < 2; i++) { /* two more cycles, the vehicle moving fast, still short of the lane line */
+        double Y0;
+        sim.Y += 0.5;
+        sim.heading = 0.21;
+        Y0 = sim.Y;
+        m = cycle();
+        assert_int_equal(m, CORMP_M_CLL);
+        assert_int_equal(out.lat_mode, CORMP_LAT_CHANGING);
+        assert_int_equal(out.fallback, CORMP_FB_NONE);
+        /* the path's lateral excursion (ego frame) ends at the target lane's
+         * centre, SIM_LANE_W - Y from the ego, and does not go past it */
+        assert_true(bezier_max(out.eval[CORMP_M_CLL].ctrl_y_m) < SIM_LANE_W - Y0 + 0.15);
+    }
+}
+
 /* A solid line blocks the lane change that a dashed line allows. */
 static void solid_line_blocks_the_lane_change_a_dashed_line_allows(void **state)
 {
@@ -397,6 +443,7 @@ int main(void)
         cmocka_unit_test(slower_lead_ego_matches_its_speed_and_keeps_the_time_gap),
         cmocka_unit_test(pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear),
         cmocka_unit_test(lane_change_aborted_when_a_fast_car_comes_up_then_retried),
+        cmocka_unit_test(lane_change_executed_faster_than_planned_is_continued_not_aborted),
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
         cmocka_unit_test(slower_lead_aggressive_overtakes_where_regular_follows),
