@@ -193,7 +193,19 @@ int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const co
 {
     int rel, i;
     if (w->route.valid) {
-        int l = cormp_lane_of_rel(sc, w->route.ap_lane_rel);
+        int l, ego_rel = (int)w->lane[sc->ego_lane].rel_index;
+        if (w->route.ap_lane_rel > ego_rel + 1 || w->route.ap_lane_rel < ego_rel - 1) {
+            /* More than one lane away (an exit three lanes over): one lane at
+             * a time, the next one toward it is this cycle's a-priori lane.
+             * Measured from the route's lane itself every lane before the
+             * last would be ap_lanes_zero or more away, all scored 0, and
+             * nothing would move toward it. */
+            l = cormp_lane_of_rel(sc, ego_rel + (w->route.ap_lane_rel > ego_rel ? 1 : -1));
+            if (l >= 0) {
+                return l;
+            }
+        }
+        l = cormp_lane_of_rel(sc, w->route.ap_lane_rel);
         if (l >= 0) {
             return l;
         }

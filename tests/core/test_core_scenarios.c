@@ -24,6 +24,7 @@ static sim_t sim;
 static cormp_world_t world;
 static cormp_output_t out;
 static cormp_output_t out2;
+static double g_exit_X = -1.0; /* > 0: a route that needs lane 0 (the rightmost) by this X */
 
 static int verbose(void)
 {
@@ -44,6 +45,11 @@ static int cycle(void)
 {
     cormp_status_t st;
     sim_to_world(&sim, &world);
+    if (g_exit_X > 0.0) {
+        world.route.valid = 1;
+        world.route.ap_lane_rel = (int8_t)-sim_ego_lane(&sim);
+        world.route.dist_to_required_m = fmax(0.0, g_exit_X - sim.X);
+    }
     st = cormp_step(&ctx, &world, sim.now_us, &out);
     assert_int_equal(st, CORMP_OK);
     if (verbose()) {
@@ -296,6 +302,37 @@ static void lane_change_executed_faster_than_planned_is_continued_not_aborted(vo
     }
 }
 
+/* An exit three lanes to the right: the route needs the rightmost lane by
+ * 900 m ahead. The ego moves over lane by lane, only ever toward it, and is
+ * in the exit lane in time. */
+static void exit_three_lanes_over_is_reached_lane_by_lane(void **state)
+{
+    int i, changes = 0, fallbacks = 0, prev;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    sim_init(&sim, 4, 25.0);
+    sim.v = 25.0;
+    sim.Y = 3.0 * SIM_LANE_W;
+    g_exit_X = 900.0;
+    prev = sim_ego_lane(&sim);
+    for (i = 0; i < 400 && sim.X < g_exit_X; i++) {
+        (void)cycle();
+        if (sim_ego_lane(&sim) != prev) {
+            assert_int_equal(sim_ego_lane(&sim), prev - 1); /* only ever toward the exit */
+            prev = sim_ego_lane(&sim);
+            changes++;
+        }
+        if (out.fallback != CORMP_FB_NONE) {
+            fallbacks++;
+        }
+    }
+    g_exit_X = -1.0;
+    assert_int_equal(changes, 3);
+    assert_int_equal(sim_ego_lane(&sim), 0);
+    assert_true(fabs(sim.Y) < 0.5);
+    assert_int_equal(fallbacks, 0);
+}
+
 /* A solid line blocks the lane change that a dashed line allows. */
 static void solid_line_blocks_the_lane_change_a_dashed_line_allows(void **state)
 {
@@ -444,6 +481,7 @@ int main(void)
         cmocka_unit_test(pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear),
         cmocka_unit_test(lane_change_aborted_when_a_fast_car_comes_up_then_retried),
         cmocka_unit_test(lane_change_executed_faster_than_planned_is_continued_not_aborted),
+        cmocka_unit_test(exit_three_lanes_over_is_reached_lane_by_lane),
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
         cmocka_unit_test(slower_lead_aggressive_overtakes_where_regular_follows),
