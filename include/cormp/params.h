@@ -159,6 +159,12 @@ typedef struct {
                                     ahead (this is what brings the ego back right after passing, the paper's
                                     "altruistic" CLR); CURRENT: the ego's lane. */
     double ap_lanes_zero;        /* lane widths, default 2: mu = 0 this many widths away from L_ap. */
+    double ap_pass_margin_mps;   /* m/s, default 4: keep right except to pass: without a route, a lane whose
+                                    pace (the lane's limit, or the speed of the nearest vehicle ahead in it
+                                    that the ego would come within crowd_ahead_m of over the horizon) is more
+                                    than this below the best lane's pace is skipped for L_ap, as a lane with
+                                    a stopped vehicle ahead is (paper: the Regular driver passes slower
+                                    vehicles, then returns right). */
     double ap_urgent_m;          /* m, default 300: when a valid route needs L_ap within this distance
                                     (route.dist_to_required_m), the pull doubles (denominator halved). */
 

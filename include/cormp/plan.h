@@ -160,6 +160,8 @@ typedef struct {
     int8_t ego_lane;              /* world.lane index of rel 0 */
     int8_t ap_lane;               /* world.lane index of the a-priori lane */
     uint8_t blocked[CORMP_MAX_LANES]; /* a stopped object ahead in that lane */
+    double pace[CORMP_MAX_LANES];     /* the lane's limit, or the speed of the nearest vehicle ahead in it
+                                         that the ego comes within crowd_ahead_m of over the horizon, m/s */
     uint8_t cw_occupied[CORMP_MAX_CROSSWALKS];
     uint16_t n_pred;
     cormp_pred_t pred[CORMP_MAX_OBJECTS];

@@ -59,6 +59,7 @@ void cormp_params_default(cormp_params_t *p)
     p->ap_policy = CORMP_AP_KEEP_RIGHT;
     p->ap_lanes_zero = 2.0;
     p->ap_urgent_m = 300.0;
+    p->ap_pass_margin_mps = 4.0;
     p->crowd_ahead_m = 60.0;
     p->crowd_behind_m = 30.0;
     p->crowd_ref = 6.0;
@@ -116,6 +117,7 @@ static const range_t ranges[] = {
     F(mass_kg, 0.0, 1e5, 1),
     F(ap_lanes_zero, 0.0, 10.0, 1),
     F(ap_urgent_m, 0.0, 1e5, 0),
+    F(ap_pass_margin_mps, 0.0, 100.0, 0),
     F(crowd_ahead_m, 0.0, 500.0, 0),
     F(crowd_behind_m, 0.0, 500.0, 0),
     F(crowd_ref, 0.0, 100.0, 1),

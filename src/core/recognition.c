@@ -223,18 +223,30 @@ int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const co
     if (p->ap_policy == CORMP_AP_CURRENT) {
         return sc->ego_lane;
     }
-    /* Keep right: the rightmost unrestricted driving lane, skipping lanes
-     * blocked by a stopped object ahead (passing it is what the left lane is
-     * for); if every such lane is blocked, the rightmost one. */
+    /* Keep right except to pass: the rightmost unrestricted driving lane,
+     * skipping lanes blocked by a stopped object ahead and lanes whose pace
+     * is more than ap_pass_margin_mps below the best unblocked lane's
+     * (passing is what the lanes to the left are for); if every such lane is
+     * skipped, the rightmost unblocked one, then the rightmost one. */
     {
         int pass, best = -1;
-        for (pass = 0; pass < 2 && best < 0; pass++) {
+        double top = 0.0;
+        for (rel = -CORMP_MAX_LANES; rel <= CORMP_MAX_LANES; rel++) {
+            int l = cormp_lane_of_rel(sc, rel);
+            if (l >= 0 && w->lane[l].type == CORMP_LANE_DRIVING && !w->lane[l].restricted && !sc->blocked[l]) {
+                top = cormp_max(top, sc->pace[l]);
+            }
+        }
+        for (pass = 0; pass < 3 && best < 0; pass++) {
             for (rel = -CORMP_MAX_LANES; rel <= CORMP_MAX_LANES; rel++) {
                 int l = cormp_lane_of_rel(sc, rel);
                 if (l < 0 || w->lane[l].type != CORMP_LANE_DRIVING || w->lane[l].restricted) {
                     continue;
                 }
-                if (pass == 0 && sc->blocked[l]) {
+                if (pass < 2 && sc->blocked[l]) {
+                    continue;
+                }
+                if (pass == 0 && sc->pace[l] < top - p->ap_pass_margin_mps) {
                     continue;
                 }
                 best = l;
@@ -262,6 +274,9 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
     T = (double)(n - 1) * p->dt_s;
     memset(sc->lane_of_rel, -1, sizeof sc->lane_of_rel);
     memset(sc->blocked, 0, sizeof sc->blocked);
+    for (i = 0; i < CORMP_MAX_LANES; i++) {
+        sc->pace[i] = i < (int)w->n_lane ? w->lane[i].speed_limit_mps : 0.0;
+    }
     memset(sc->cw_occupied, 0, sizeof sc->cw_occupied);
     sc->ego_lane = -1;
     for (i = 0; i < (int)w->n_lane; i++) {
@@ -294,6 +309,11 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
         /* blocked lanes: a stopped road user ahead (not a pedestrian) */
         if (pr->stopped && !is_vru(o->cls) && pr->lane >= 0 && o->x_m > hx_e) {
             sc->blocked[pr->lane] = 1;
+        }
+        /* a lane's pace: a vehicle ahead that the ego catches up with */
+        if (!is_vru(o->cls) && pr->lane >= 0 && o->x_m > hx_e &&
+            o->x_m - hx_e <= p->crowd_ahead_m + cormp_max(0.0, v - o->vx_mps) * T) {
+            sc->pace[pr->lane] = cormp_min(sc->pace[pr->lane], cormp_max(0.0, o->vx_mps));
         }
         /* lateral corridor at the object's mean x */
         xm = 0.5 * (pr->xmin + pr->xmax);

@@ -131,6 +131,7 @@ static const cfg_key_t k_keys[] = {
     PD(mass_kg, "vehicle mass for the energy resource, kg"),
     PD(ap_lanes_zero, "a-priori mu = 0 this many lane widths off"),
     PD(ap_urgent_m, "route distance under which the a-priori pull doubles, m"),
+    PD(ap_pass_margin_mps, "keep right except to pass a lane this much slower than the best, m/s"),
     PD(crowd_ahead_m, "crowdedness window ahead, m"),
     PD(crowd_behind_m, "crowdedness window behind, m"),
     PD(crowd_ref, "weighted count at which crowdedness mu = 0"),

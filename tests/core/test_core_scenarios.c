@@ -384,34 +384,43 @@ static void busy_three_lane_road_speed_limit_never_exceeded(void **state)
 /* Closing in at 20 m/s on a lead doing 10 m/s, 100 m ahead on a two-lane
  * road limited to 25 m/s: the Aggressive profile (objective first) overtakes,
  * Regular (safety, comfort, then objective) slows down and follows. */
-static int run_slow_lead(int profile)
+/* A lead in the right lane of a two-lane road with a 25 m/s limit; returns
+ * whether the ego changed left, and whether it was back in the right lane,
+ * ahead of the lead, at the end. */
+static int run_slow_lead(int profile, double lead_mps, int *returned)
 {
     int i, went_left = 0;
     start(profile);
     sim_init(&sim, 2, 25.0);
     sim.v = 20.0;
-    add_obj(9, CORMP_CLASS_CAR, 100.0, 0.0, 10.0, 0.0);
-    for (i = 0; i < 200; i++) {
+    add_obj(9, CORMP_CLASS_CAR, 100.0, 0.0, lead_mps, 0.0);
+    for (i = 0; i < 300; i++) {
         int m = cycle();
         if (m == CORMP_M_CLL) {
             went_left = 1;
         }
         assert_true(sim_min_clearance(&sim) > 0.5);
+        assert_int_equal(out.fallback, CORMP_FB_NONE);
     }
+    *returned = went_left && fabs(sim.Y) < 0.5 && sim.X > sim.obj[0].X + 10.0;
     return went_left;
 }
 
-static void slower_lead_aggressive_overtakes_where_regular_follows(void **state)
+/* Keep right except to pass (paper: the Regular driver passes slower
+ * vehicles as the human driver did, and returns right): a lead at 10 m/s
+ * on a 25 m/s road is passed by Regular and Aggressive alike, one only a
+ * little slower (within ap_pass_margin_mps) is followed by Regular. */
+static void much_slower_lead_is_passed_slightly_slower_one_followed_by_regular(void **state)
 {
+    int back = 0;
     (void)state;
-    assert_false(run_slow_lead(CORMP_PROFILE_REGULAR));
-    assert_true(run_slow_lead(CORMP_PROFILE_AGGRESSIVE));
-    assert_true(sim.X > sim.obj[0].X); /* aggressive is ahead of the lead at the end */
+    assert_true(run_slow_lead(CORMP_PROFILE_REGULAR, 10.0, &back));
+    assert_true(back);
+    assert_true(run_slow_lead(CORMP_PROFILE_AGGRESSIVE, 10.0, &back));
+    assert_true(back);
+    assert_false(run_slow_lead(CORMP_PROFILE_REGULAR, 22.0, &back));
 }
 
-/* Every profile drives off from a standstill on a free road and settles at
- * the limit (getting up to speed is not a waste of energy, even for the
- * Fuel-efficient profile that ranks energy first). */
 static void every_profile_drives_off_from_standstill_to_the_limit(void **state)
 {
     int prof, i;
@@ -484,7 +493,7 @@ int main(void)
         cmocka_unit_test(exit_three_lanes_over_is_reached_lane_by_lane),
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
-        cmocka_unit_test(slower_lead_aggressive_overtakes_where_regular_follows),
+        cmocka_unit_test(much_slower_lead_is_passed_slightly_slower_one_followed_by_regular),
         cmocka_unit_test(every_profile_drives_off_from_standstill_to_the_limit),
         cmocka_unit_test(identical_input_twice_gives_identical_output_bytes),
         cmocka_unit_test(profile_switch_takes_effect_next_cycle),
