@@ -10,7 +10,10 @@
  * cycles the objects move at their velocity and are wrapped back into the
  * window, so every cycle sees a different, equally busy scene. The clock is
  * read here, around cormp_step only (the core never reads a clock).
- * Prints per-cycle median, p99 and max in microseconds for each size.
+ * Prints per-cycle median, p99 and max in microseconds for each size, and
+ * a checksum of every field of every output over the measured cycles (FNV-1a
+ * over the values' bytes, fixed field order), so that a change meant to make
+ * cormp_step faster can be checked to leave its outputs bit-identical.
  * Two scenes: "treadmill" (the ego keeps 20 m/s whatever it decides, so dense
  * scenes run into cycles where nothing is feasible; they are counted
  * ("fallbacks") and timed like the others) and "drive" (the ego's speed
@@ -39,6 +42,7 @@ static cormp_output_t out;
 static double samples[MAX_CYCLES];
 
 static uint32_t rng_state;
+static uint64_t out_hash; /* FNV-1a over every output field of the run */
 static int drive_scene; /* the ego's speed follows its decisions */
 
 static uint32_t rng(void)
@@ -162,6 +166,56 @@ static void advance(double dt)
     }
 }
 
+static void hash_bytes(const void *p, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        out_hash = (out_hash ^ (uint64_t)b[i]) * 1099511628211u;
+    }
+}
+
+#define HASH(field) hash_bytes(&(field), sizeof(field))
+
+/* Field by field, not the struct's bytes: padding is not an output. */
+static void hash_output(const cormp_output_t *o)
+{
+    int m;
+    HASH(o->cycle);
+    HASH(o->now_us);
+    HASH(o->world_utime_us);
+    HASH(o->status);
+    HASH(o->maneuver);
+    HASH(o->fallback);
+    HASH(o->lat_mode);
+    HASH(o->target_lane_rel);
+    HASH(o->target_lane_id);
+    HASH(o->target_speed_mps);
+    HASH(o->accel_cmd_mps2);
+    HASH(o->margin);
+    HASH(o->runner_up);
+    HASH(o->ap_lane_rel);
+    HASH(o->profile);
+    HASH(o->weights);
+    HASH(o->n_interacting);
+    for (m = 0; m < CORMP_N_MANEUVERS; m++) {
+        const cormp_eval_t *e = &o->eval[m];
+        HASH(e->feasible);
+        HASH(e->reject);
+        HASH(e->mu);
+        HASH(e->state);
+        HASH(e->value);
+        HASH(e->ttc_min_s);
+        HASH(e->min_gap_m);
+        HASH(e->target_speed_mps);
+        HASH(e->accel_mps2);
+        HASH(e->end_s_m);
+        HASH(e->target_lane_rel);
+        HASH(e->ctrl_x_m);
+        HASH(e->ctrl_y_m);
+    }
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -186,6 +240,7 @@ static int run(int n_obj, int cycles, int warmup)
         return 1;
     }
     rng_state = 12345u + (uint32_t)n_obj;
+    out_hash = 14695981039346656037u;
     make_scene(n_obj);
     for (i = -warmup; i < cycles; i++) {
         double t0, t1;
@@ -200,6 +255,7 @@ static int run(int n_obj, int cycles, int warmup)
         }
         if (i >= 0) {
             samples[i] = (t1 - t0) * 1e6;
+            hash_output(&out);
             n_inter += out.n_interacting;
             fb += out.fallback != CORMP_FB_NONE;
             if (getenv("CORMP_BENCH_EXPLAIN") != NULL && out.fallback != CORMP_FB_NONE && fb < 4) {
@@ -221,8 +277,9 @@ static int run(int n_obj, int cycles, int warmup)
         k = cycles - 1;
     }
     printf("%-9s objects %2d  cycles %d  interacting(mean) %5.1f  median %7.2f us  p99 %7.2f us  max %7.2f us"
-           "  fallbacks %d\n",
-           drive_scene ? "drive" : "treadmill", n_obj, cycles, (double)n_inter / (double)cycles, samples[cycles / 2], samples[k], samples[cycles - 1], fb);
+           "  fallbacks %d  checksum %016llx\n",
+           drive_scene ? "drive" : "treadmill", n_obj, cycles, (double)n_inter / (double)cycles, samples[cycles / 2], samples[k], samples[cycles - 1], fb,
+           (unsigned long long)out_hash);
     return 0;
 }
 
@@ -231,7 +288,8 @@ static void usage(void)
     puts("usage: cormp-bench [--cycles N (default 5000)] [--objects K (default: 8, 32 and 64)]\n"
          "                   [--warmup W (default 100)] [--cpu C (pin to one core)]\n"
          "                   [--scene treadmill|drive (default: both)]\n"
-         "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds.\n"
+         "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds\n"
+         "and a checksum of all outputs over the measured cycles (equal outputs, equal checksum).\n"
          "CORMP_BENCH_EXPLAIN=1 prints the explanation of the first fallback cycles to stderr.");
 }
 
