@@ -745,6 +745,15 @@ static inline double reach_of(double d, double c, double safety, double ttc_min,
     return cormp_min(r, far);
 }
 
+/* The same for a follower, which only matters through mu_lon (no overlap,
+ * TTC or gap is taken against it): a sample whose clearance exceeds this has
+ * gap / d >= safety for every d up to the largest RSS distance d_max in
+ * play. Never above the bound `far` computed without it. */
+static inline double follower_reach(double d_max, double safety, double unc_max, double far)
+{
+    return cormp_min(safety * d_max * (1.0 + 1e-9) + unc_max + 1e-9, far);
+}
+
 /* One pass over the predicted objects: collision, TTC, min gap and the
  * safety resource (evaluation.c documents its formula). Objects whose whole
  * sweep stays laterally clear of the ego's sweep by more than the largest
@@ -860,10 +869,16 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
          * clearance not below the min gap cannot lower it either. */
         const double d_a = cormp_max(rr_hi - rf_obj, 0.0), d_b = cormp_max(rr_obj - rf_lo, 0.0);
         const double c_a = v_hi - pr->vx, c_b = pr->vx - v_lo;
-        const double thr_a = cormp_min(far_ahead, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
-                                                               far_ahead),
-                                                      gap_min));
-        const double thr_b = reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind);
+        double thr_a = cormp_min(far_ahead, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
+                                                         far_ahead),
+                                                gap_min));
+        double thr_b = reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind);
+        if (pr->follower) {
+            /* no overlap, TTC or gap is taken against a follower: only a
+             * clearance below safety * d (plus the uncertainty) can matter */
+            thr_a = follower_reach(d_a, safety, unc_max, thr_a);
+            thr_b = follower_reach(d_b, safety, unc_max, thr_b);
+        }
         /* whole object out of reach along x over the horizon */
         if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > thr_a || 0.0 - pr->xmax - pr->hx - hx_e > thr_b) {
             continue;
@@ -875,6 +890,45 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         latc0 = fabs(pr->y[0] - tr->y[0]) - pr->hy - hy_e;
         if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < p->inflate_lon_m + pr->unc0_m) {
             lat_cap = 0.5 * latc0;
+        }
+        if (pr->follower && n > 1) {
+            /* A follower only matters through the safety resource (no
+             * overlap, TTC or gap is taken against it): the minimum over its
+             * samples, in any order. Its last sample (its nearest when it
+             * closes in) is taken first, the same arithmetic as in the loop
+             * below (which takes it again: a minimum does not change), and
+             * the bounds are tightened by what it gives, so that the loop
+             * skips the samples that cannot go below it. */
+            double dx, lonc, ulat, latc, lat_meet, mu_lat;
+            k = n - 1;
+            dx = pr->x[k] - tr->s[k];
+            lonc = fabs(dx) - pr->hx - hx_e;
+            if (lonc <= (dx > 0.0 ? thr_a : thr_b)) {
+                ulat = pr->unc0_m + g_lat[k];
+                latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+                lat_meet = latc;
+                if (dx > 0.0 && curved && latc - path.range < lat_need + ulat) {
+                    double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
+                    lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
+                }
+                mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0
+                                                          : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+                if (mu_lat < safety) {
+                    double gap = lonc - (pr->unc0_m + g_unc[k]), d, mu_lon;
+                    if (gap <= 0.0) {
+                        mu_lon = 0.0;
+                    } else {
+                        d = dx > 0.0 ? rr_ego[k] - rf_obj : rr_obj - rf_ego[k];
+                        mu_lon = d <= 0.0 ? 1.0 : (gap >= d ? 1.0 : gap / d);
+                    }
+                    mu_lon = cormp_max(mu_lon, mu_lat);
+                    if (mu_lon < safety) {
+                        safety = mu_lon;
+                        thr_a = follower_reach(d_a, safety, unc_max, thr_a);
+                        thr_b = follower_reach(d_b, safety, unc_max, thr_b);
+                    }
+                }
+            }
         }
         /* Coarse skip along x: the longitudinal clearance changes by at most
          * `rate` per sample (the object's constant step in x against the
