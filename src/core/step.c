@@ -221,11 +221,20 @@ static void lateral_update(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now
 static int all_finite(const double *x, int n)
 {
     int i;
-    double z = 0.0;
-    for (i = 0; i < n; i++) {
-        z += x[i] * 0.0; /* 0 for a finite x, NaN for NaN or Inf: no branch per element */
+    double z[4] = {0.0, 0.0, 0.0, 0.0};
+    /* x * 0 is 0 for a finite x, NaN for NaN or Inf: no branch per element;
+     * four independent sums (a NaN stays NaN in any of them), so that the
+     * adds do not wait for each other */
+    for (i = 0; i + 3 < n; i += 4) {
+        z[0] += x[i] * 0.0;
+        z[1] += x[i + 1] * 0.0;
+        z[2] += x[i + 2] * 0.0;
+        z[3] += x[i + 3] * 0.0;
     }
-    return z == 0.0;
+    for (; i < n; i++) {
+        z[0] += x[i] * 0.0;
+    }
+    return (z[0] + z[1]) + (z[2] + z[3]) == 0.0;
 }
 
 void cormp_guard_numeric(const cormp_scene_t *sc, int m, cormp_eval_t *e)
