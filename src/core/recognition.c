@@ -105,7 +105,9 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
     double T = (double)(n - 1) * p->dt_s;
     double D = o->vx_mps * T;
     double x3 = o->x_m + D;
-    double ch = fabs(cos(o->heading_rad)), sh = fabs(sin(o->heading_rad));
+    /* cos(0) = 1 and sin(0) = 0 exactly: most objects are aligned */
+    double ch = o->heading_rad == 0.0 ? 1.0 : fabs(cos(o->heading_rad));
+    double sh = o->heading_rad == 0.0 ? 0.0 : fabs(sin(o->heading_rad));
     int k, lane = is_vru(o->cls) ? -1 : cormp_lane_at(w, o->x_m, o->y_m);
 
     pr->cls = o->cls;
@@ -118,7 +120,10 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
     pr->weight = class_weight(o->cls) * o->exist_prob;
     pr->rss_rear_m = cormp_rss_rear(p, cormp_max(0.0, o->vx_mps));
     pr->rss_front_m = cormp_rss_front(p, cormp_max(0.0, o->vx_mps));
-    pr->stopped = (uint8_t)(hypot(o->vx_mps, o->vy_mps) < CORMP_STOPPED_MPS);
+    /* hypot(vx, vy) >= max(|vx|, |vy|), less a rounding far below the
+     * factor 2 here: no call when one component settles it */
+    pr->stopped = (uint8_t)(fabs(o->vx_mps) < 2.0 * CORMP_STOPPED_MPS && fabs(o->vy_mps) < 2.0 * CORMP_STOPPED_MPS &&
+                            hypot(o->vx_mps, o->vy_mps) < CORMP_STOPPED_MPS);
     for (k = 0; k < CORMP_BEZIER_POINTS; k++) {
         pr->ctrl_x[k] = o->x_m + D * (double)k / 3.0;
     }
@@ -168,19 +173,28 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
         double a0 = c[0], a1 = 3.0 * (c[1] - c[0]), a2 = 3.0 * (c[0] - 2.0 * c[1] + c[2]);
         double a3 = c[3] - c[0] + 3.0 * (c[1] - c[2]);
         double inv = 1.0 / (double)(n - 1);
-        double ylo = o->y_m;
-        double yhi = ylo;
+        double lo[2], hi[2];
         for (k = 0; k < n; k++) { /* no dependence between samples: vectorised */
             double u = (double)k * inv;
             pr->x[k] = o->x_m + D * u;
             pr->y[k] = a0 + u * (a1 + u * (a2 + u * a3));
         }
-        for (k = 0; k < n; k++) {
-            ylo = cormp_min(ylo, pr->y[k]);
-            yhi = cormp_max(yhi, pr->y[k]);
+        /* bounds in two interleaved halves (independent, so they go in
+         * parallel); every use adds or subtracts hy > 0 first, so which of
+         * -0 and +0 a bound of 0 comes out as makes no difference */
+        lo[0] = lo[1] = hi[0] = hi[1] = o->y_m;
+        for (k = 0; k + 1 < n; k += 2) {
+            lo[0] = cormp_min(lo[0], pr->y[k]);
+            hi[0] = cormp_max(hi[0], pr->y[k]);
+            lo[1] = cormp_min(lo[1], pr->y[k + 1]);
+            hi[1] = cormp_max(hi[1], pr->y[k + 1]);
         }
-        pr->ymin = ylo;
-        pr->ymax = yhi;
+        if (k < n) {
+            lo[0] = cormp_min(lo[0], pr->y[k]);
+            hi[0] = cormp_max(hi[0], pr->y[k]);
+        }
+        pr->ymin = cormp_min(lo[0], lo[1]);
+        pr->ymax = cormp_max(hi[0], hi[1]);
         pr->xmin = cormp_min(pr->x[0], pr->x[n - 1]);
         pr->xmax = cormp_max(pr->x[0], pr->x[n - 1]);
     }
