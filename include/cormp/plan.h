@@ -156,6 +156,9 @@ typedef struct {
 
 typedef struct {
     uint16_t n_samples;           /* samples per trajectory (horizon / dt + 1) */
+    double m0;                    /* tan of the ego's heading relative to its lane (clamped to +-1 rad) */
+    double g_unc[CORMP_MAX_SAMPLES]; /* growth of an object's position uncertainty at t = k * dt */
+    double g_lat[CORMP_MAX_SAMPLES]; /* the same, capped laterally at growth_lat_max_m */
     int8_t lane_of_rel[2 * CORMP_MAX_LANES + 1]; /* world.lane index of rel -8..+8, -1 none */
     int8_t ego_lane;              /* world.lane index of rel 0 */
     int8_t ap_lane;               /* world.lane index of the a-priori lane */

@@ -410,7 +410,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     path.l0 = l0;
     path.lt = lt;
     path.off0 = -cormp_lane_y(l0, 0.0);
-    path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    path.m0 = sc->m0;
     path.D = cormp_max(1.0, v0 * t_lat_s);
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
@@ -776,15 +776,15 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     path.l0 = &w->lane[sc->ego_lane];
     path.lt = &w->lane[tr->target_lane];
     path.off0 = -cormp_lane_y(path.l0, 0.0);
-    path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    path.m0 = sc->m0;
     path.D = tr->lc_dist_m;
     path.s_max = tr->path_smax_m;
     path.inv_ds = (double)PATH_TAB / path.s_max;
     memcpy(path.tab, tr->ytab, sizeof path.tab);
+    double tlo = path.tab[0], thi = path.tab[0];
     {
         /* a path that stays within 5 cm laterally: the meeting point is
          * where the ego is now, no table lookup needed */
-        double tlo = path.tab[0], thi = path.tab[0];
         for (k = 1; k <= PATH_TAB; k++) {
             tlo = cormp_min(tlo, path.tab[k]);
             thi = cormp_max(thi, path.tab[k]);
@@ -811,18 +811,16 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     }
     /* Per-sample terms shared by every object: uncertainty growth, and the
      * ego's halves of the RSS distance (as the rear and as the front car). */
-    double g_unc[CORMP_MAX_SAMPLES], g_lat[CORMP_MAX_SAMPLES], rr_ego[CORMP_MAX_SAMPLES], rf_ego[CORMP_MAX_SAMPLES];
+    const double *g_unc = sc->g_unc, *g_lat = sc->g_lat; /* the same for every maneuver */
+    double rr_ego[CORMP_MAX_SAMPLES], rf_ego[CORMP_MAX_SAMPLES];
     for (k = 0; k < n; k++) {
-        double t = (double)k * p->dt_s;
-        g_unc[k] = p->growth_mps * t;
-        g_lat[k] = cormp_min(g_unc[k], p->growth_lat_max_m);
         rr_ego[k] = cormp_rss_rear(p, tr->v[k]);
         rf_ego[k] = cormp_rss_front(p, tr->v[k]);
     }
-    for (k = 0; k <= PATH_TAB; k++) { /* meeting points lie on the path beyond the horizon too */
-        ylo = cormp_min(ylo, path.tab[k]);
-        yhi = cormp_max(yhi, path.tab[k]);
-    }
+    /* meeting points lie on the path beyond the horizon too (its table's
+     * bounds; a -0/+0 bound cannot matter: hy_e > 0 is added first) */
+    ylo = cormp_min(ylo, tlo);
+    yhi = cormp_max(yhi, thi);
     const double rr_hi = cormp_rss_rear(p, v_hi), rf_lo = cormp_rss_front(p, v_lo);
     /* Objects laterally within reach, nearest first (insertion sort). */
     for (i = 0; i < (int)sc->n_pred; i++) {
@@ -1085,7 +1083,7 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
         pa.l0 = &w->lane[sc->ego_lane];
         pa.lt = &w->lane[target];
         pa.off0 = -cormp_lane_y(pa.l0, 0.0);
-        pa.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+        pa.m0 = sc->m0;
         pa.D = D;
         y3 = path_y(&pa, D);
         /* Bezier form of the path: end points, and inner points along the

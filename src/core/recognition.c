@@ -259,6 +259,11 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
         n = CORMP_MAX_SAMPLES;
     }
     sc->n_samples = (uint16_t)n;
+    sc->m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    for (k = 0; k < n; k++) {
+        sc->g_unc[k] = p->growth_mps * ((double)k * p->dt_s);
+        sc->g_lat[k] = cormp_min(sc->g_unc[k], p->growth_lat_max_m);
+    }
     sc->est_valid = 0;
     sc->kls_is_kla = 0;
     T = (double)(n - 1) * p->dt_s;
