@@ -180,6 +180,10 @@ typedef struct {
      * k on the estimate's path, where the ego's front meets the object's
      * rear: 0 not computed yet, 1 in the way, 2 clear (shared by the four) */
     uint8_t est_lead_memo[CORMP_MAX_OBJECTS][CORMP_MAX_SAMPLES];
+    /* over the estimate's candidates from position c on: the smallest x at
+     * t = 0 and the smallest x travel over the horizon (their x at sample k
+     * is at least est_sx0[c] + u_k est_sd[c]) */
+    double est_sx0[CORMP_MAX_OBJECTS], est_sd[CORMP_MAX_OBJECTS];
     /* KLA's profile this cycle is also KLS's: at every sample either KLA's
      * target acceleration was 0 or the lead-following law was below both
      * targets (so KLS's trajectory is a copy of KLA's) */

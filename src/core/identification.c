@@ -91,6 +91,8 @@ typedef struct {
     double range;             /* max |y(s) - y(0)| over the table */
     double lead_hx_max;       /* largest half length among the lead candidates */
     uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
+    const double *sx0, *sd;   /* lead_bounds() of the candidates */
+    double u_step;            /* 1 / (n - 1): u_k = k u_step as in the prediction */
 } path_t;
 
 static double beta(double u)
@@ -197,6 +199,24 @@ static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, cons
     return c;
 }
 
+/* Lower bounds on the x of the candidates from position c on at any
+ * sample: a prediction's x at sample k is x0 + D u_k (recognition.c), so it
+ * is at least sx0[c] + u_k sd[c] with sx0 and sd the smallest x0 and D
+ * from c on (rounding keeps the order: u_k >= 0, the same u_k and the same
+ * operations). */
+static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const uint8_t *idx, int nc, int n,
+                        double *sx0, double *sd)
+{
+    int c;
+    double T = (double)(n - 1) * p->dt_s; /* as in the prediction */
+    for (c = nc - 1; c >= 0; c--) {
+        const cormp_pred_t *pr = &sc->pred[idx[c]];
+        double x0 = pr->x[0], D = pr->vx * T;
+        sx0[c] = c == nc - 1 ? x0 : cormp_min(x0, sx0[c + 1]);
+        sd[c] = c == nc - 1 ? D : cormp_min(D, sd[c + 1]);
+    }
+}
+
 /* Nearest lead at sample k: the nearest object ahead that is in the way
  * where the ego's path meets it (the path's y where the ego's front reaches
  * the object's rear), or any object in a lane change's target lane. Returns 1
@@ -207,12 +227,13 @@ static inline int lead_at(const cormp_params_t *p, const cormp_world_t *w, const
 {
     int c, found = 0;
     double hx_e = 0.5 * w->ego.length_m, hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
+    double u = (double)k * path->u_step;
     for (c = 0; c < nc; c++) {
         const cormp_pred_t *pr = &sc->pred[idx[c]];
         double dx = pr->x[k] - s;
         double g;
-        if (found && pr->xmin - s - path->lead_hx_max - hx_e > *gap) {
-            break; /* every later candidate is at least this far */
+        if (found && cormp_max(pr->xmin, path->sx0[c] + path->sd[c] * u) - s - path->lead_hx_max - hx_e > *gap) {
+            break; /* every later candidate is at least this far at this sample */
         }
         if (dx <= 0.0) {
             continue;
@@ -392,6 +413,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     cormp_traj_t *tr = &sc->traj[m];
     int n = (int)sc->n_samples, k, nc;
     uint8_t idx[CORMP_MAX_OBJECTS];
+    double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
     prof_t pf;
     path_t path;
     double v0 = w->ego.speed_mps, T = (double)(n - 1) * p->dt_s, D;
@@ -412,6 +434,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     path.off0 = -cormp_lane_y(l0, 0.0);
     path.m0 = sc->m0;
     path.D = cormp_max(1.0, v0 * t_lat_s);
+    path.u_step = 1.0 / (double)(n - 1); /* as in the prediction */
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
@@ -427,12 +450,17 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         memcpy(idx, sc->est_idx, (size_t)nc);
         path.lead_hx_max = sc->est_hx_max;
         path.memo = sc->est_lead_memo;
+        path.sx0 = sc->est_sx0;
+        path.sd = sc->est_sd;
     } else {
         path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
         for (k = 0; k < n; k++) {
             tr->y[k] = path_y_fast(&path, tr->s[k]); /* estimate: the table is close enough */
         }
         nc = lead_candidates(p, w, sc, tr, n, idx, &path.lead_hx_max);
+        lead_bounds(p, sc, idx, nc, n, sx0, sd);
+        path.sx0 = sx0;
+        path.sd = sd;
         if (target_lane == sc->ego_lane) {
             sc->est_d = path.D;
             sc->est_smax = path.s_max;
@@ -445,6 +473,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             sc->est_hx_max = path.lead_hx_max;
             memset(sc->est_lead_memo, 0, (size_t)nc * sizeof sc->est_lead_memo[0]);
             path.memo = sc->est_lead_memo;
+            memcpy(sc->est_sx0, sx0, (size_t)nc * sizeof sx0[0]);
+            memcpy(sc->est_sd, sd, (size_t)nc * sizeof sd[0]);
             sc->est_valid = 1;
         }
     }
