@@ -651,6 +651,20 @@ static int rule_speed(const cormp_params_t *p, const cormp_world_t *w, const cor
                       const cormp_traj_t *tr)
 {
     int k, n = (int)sc->n_samples;
+    double v_top = -1e300, lim_low = 1e300;
+    /* At or below the lowest limit of any lane all along (the usual case):
+     * no sample can be over its lane's limit (a NaN sample is never over it,
+     * here or below). */
+    for (k = 0; k < n; k++) {
+        v_top = tr->v[k] > v_top ? tr->v[k] : v_top;
+    }
+    for (k = 0; k < (int)w->n_lane; k++) {
+        double lim = w->lane[k].speed_limit_mps + p->speed_tol_mps + 1e-9;
+        lim_low = lim < lim_low ? lim : lim_low;
+    }
+    if (v_top <= lim_low) {
+        return CORMP_REJ_NONE;
+    }
     for (k = 0; k < n; k++) {
         int l = tr->lane[k] >= 0 ? tr->lane[k] : sc->ego_lane;
         if (tr->v[k] > w->lane[l].speed_limit_mps + p->speed_tol_mps + 1e-9) {
@@ -671,8 +685,15 @@ static int rule_dynamics(const cormp_params_t *p, const cormp_scene_t *sc, int m
     if (tr->dyn_fail) {
         return CORMP_REJ_DYNAMICS;
     }
-    for (k = 0; k + 1 < n; k++) {
-        if (tr->a[k] < p->a_min_mps2 - 1e-9 || tr->a[k] > p->a_max_mps2 + 1e-9) {
+    {
+        /* the lowest and highest acceleration against the bounds (a NaN
+         * sample is skipped, as the comparisons skip it) */
+        double lo = p->a_min_mps2 - 1e-9, hi = p->a_max_mps2 + 1e-9, a_lo = lo, a_hi = hi;
+        for (k = 0; k + 1 < n; k++) {
+            a_lo = tr->a[k] < a_lo ? tr->a[k] : a_lo;
+            a_hi = tr->a[k] > a_hi ? tr->a[k] : a_hi;
+        }
+        if (a_lo < lo || a_hi > hi) {
             return CORMP_REJ_DYNAMICS;
         }
     }
