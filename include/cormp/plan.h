@@ -159,6 +159,7 @@ typedef struct {
     double m0;                    /* tan of the ego's heading relative to its lane (clamped to +-1 rad) */
     double g_unc[CORMP_MAX_SAMPLES]; /* growth of an object's position uncertainty at t = k * dt */
     double g_lat[CORMP_MAX_SAMPLES]; /* the same, capped laterally at growth_lat_max_m */
+    double u[CORMP_MAX_SAMPLES];     /* Bezier parameter of sample k, k / (n - 1) */
     int8_t lane_of_rel[2 * CORMP_MAX_LANES + 1]; /* world.lane index of rel -8..+8, -1 none */
     int8_t ego_lane;              /* world.lane index of rel 0 */
     int8_t ap_lane;               /* world.lane index of the a-priori lane */

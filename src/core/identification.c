@@ -92,7 +92,8 @@ typedef struct {
     double lead_hx_max;       /* largest half length among the lead candidates */
     uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
     const double *sx0, *sd;   /* lead_bounds() of the candidates */
-    double u_step;            /* 1 / (n - 1): u_k = k u_step as in the prediction */
+    const double *u;          /* u_k = k / (n - 1) as in the prediction (the scene's) */
+    double hx_e, hy_e;        /* the ego's half length, half width + inflate_lat_m */
 } path_t;
 
 static double beta(double u)
@@ -221,13 +222,12 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
  * where the ego's path meets it (the path's y where the ego's front reaches
  * the object's rear), or any object in a lane change's target lane. Returns 1
  * and fills gap and speed. */
-static inline int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+static inline int lead_at(const cormp_scene_t *sc,
                           const cormp_traj_t *tr, const path_t *path, int lateral, const uint8_t *idx, int nc, int k,
                           double s, double *gap, double *vl)
 {
     int c, found = 0;
-    double hx_e = 0.5 * w->ego.length_m, hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
-    double u = (double)k * path->u_step;
+    const double hx_e = path->hx_e, hy_e = path->hy_e, u = path->u[k];
     for (c = 0; c < nc; c++) {
         const cormp_pred_t *pr = &sc->pred[idx[c]];
         double dx = pr->x[k] - s;
@@ -304,7 +304,7 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
             tr->a[k] = a_prev;
             break;
         }
-        lead = lead_at(p, w, sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
+        lead = lead_at(sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
         switch (pf->m) {
         case CORMP_M_KLA:
             at = cormp_max(cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v)), -p->decel_mps2);
@@ -434,7 +434,9 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     path.off0 = -cormp_lane_y(l0, 0.0);
     path.m0 = sc->m0;
     path.D = cormp_max(1.0, v0 * t_lat_s);
-    path.u_step = 1.0 / (double)(n - 1); /* as in the prediction */
+    path.u = sc->u;
+    path.hx_e = hx_e;
+    path.hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
@@ -481,7 +483,7 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
 
     if (m == CORMP_M_KLD) {
         double gap = 0.0, vl = 0.0;
-        if (lead_at(p, w, sc, tr, &path, 0, idx, nc, 0, 0.0, &gap, &vl) && vl < v0) {
+        if (lead_at(sc, tr, &path, 0, idx, nc, 0, 0.0, &gap, &vl) && vl < v0) {
             pf.kld_follow = 1;
             pf.kld_vl = vl;
         }

@@ -172,10 +172,10 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
         const double *c = pr->ctrl_y;
         double a0 = c[0], a1 = 3.0 * (c[1] - c[0]), a2 = 3.0 * (c[0] - 2.0 * c[1] + c[2]);
         double a3 = c[3] - c[0] + 3.0 * (c[1] - c[2]);
-        double inv = 1.0 / (double)(n - 1);
+        const double *us = sc->u; /* k / (n - 1) */
         double lo[2], hi[2];
         for (k = 0; k < n; k++) { /* no dependence between samples: vectorised */
-            double u = (double)k * inv;
+            double u = us[k];
             pr->x[k] = o->x_m + D * u;
             pr->y[k] = a0 + u * (a1 + u * (a2 + u * a3));
         }
@@ -261,6 +261,7 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
     sc->n_samples = (uint16_t)n;
     sc->m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
     for (k = 0; k < n; k++) {
+        sc->u[k] = (double)k * (1.0 / (double)(n - 1));
         sc->g_unc[k] = p->growth_mps * ((double)k * p->dt_s);
         sc->g_lat[k] = cormp_min(sc->g_unc[k], p->growth_lat_max_m);
     }
