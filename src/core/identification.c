@@ -133,8 +133,33 @@ static void path_table(path_t *pa, double s_max)
     pa->s_max = cormp_max(s_max, 1.0);
     pa->inv_ds = (double)PATH_TAB / pa->s_max;
     double lo, hi;
-    for (j = 0; j <= PATH_TAB; j++) {
-        pa->tab[j] = path_y(pa, (double)j * pa->s_max / (double)PATH_TAB);
+    {
+        /* path_y() at each point, with the path's constants in locals and
+         * the two keep-lane / lane-change forms apart, so that the loop
+         * has no branch and no reload (the same operations in the same
+         * order) */
+        const cormp_lane_t *l0 = pa->l0, *lt = pa->lt;
+        const double sm = pa->s_max, D = pa->D, off0 = pa->off0, m0 = pa->m0;
+        double ys[PATH_TAB + 1];
+        if (lt == l0) {
+            for (j = 0; j <= PATH_TAB; j++) {
+                double sj = (double)j * sm / (double)PATH_TAB;
+                double u = cormp_clamp(sj / D, 0.0, 1.0);
+                double b = beta(u);
+                double y0 = cormp_lane_y(l0, sj);
+                ys[j] = y0 + (1.0 - b) * off0 + b * 0.0 + m0 * D * u * (1.0 - u) * (1.0 - u);
+            }
+        } else {
+            for (j = 0; j <= PATH_TAB; j++) {
+                double sj = (double)j * sm / (double)PATH_TAB;
+                double u = cormp_clamp(sj / D, 0.0, 1.0);
+                double b = beta(u);
+                double y0 = cormp_lane_y(l0, sj);
+                double dl = cormp_lane_y(lt, sj) - y0;
+                ys[j] = y0 + (1.0 - b) * off0 + b * dl + m0 * D * u * (1.0 - u) * (1.0 - u);
+            }
+        }
+        memcpy(pa->tab, ys, sizeof ys);
     }
     lo = hi = pa->tab[0];
     for (j = 1; j <= PATH_TAB; j++) {
