@@ -432,6 +432,50 @@ static double stop_point(const cormp_params_t *p, const cormp_world_t *w, const 
     return best;
 }
 
+/* The lanes that can contain a sample of the trajectory: a lane whose
+ * centre over the samples' x span (within c0 +- |c1| X + |c2| X^2 + |c3| X^3,
+ * X the largest |x| it is evaluated at) stays farther than half its width
+ * (plus 1e-6 m for rounding) from every sample's y contains none. */
+static void lanes_within(const cormp_world_t *w, const cormp_traj_t *tr, int n, uint8_t cand[CORMP_MAX_LANES])
+{
+    int i, k;
+    double ylo = tr->y[0], yhi = tr->y[0], slo = tr->s[0], shi = tr->s[0];
+    for (k = 1; k < n; k++) {
+        ylo = cormp_min(ylo, tr->y[k]);
+        yhi = cormp_max(yhi, tr->y[k]);
+        slo = cormp_min(slo, tr->s[k]);
+        shi = cormp_max(shi, tr->s[k]);
+    }
+    for (i = 0; i < (int)w->n_lane; i++) {
+        const cormp_lane_t *l = &w->lane[i];
+        double X = cormp_max(fabs(cormp_clamp(slo, l->x_start_m, l->x_end_m)),
+                             fabs(cormp_clamp(shi, l->x_start_m, l->x_end_m)));
+        double dev = X * (fabs(l->c[1]) + X * (fabs(l->c[2]) + X * fabs(l->c[3])));
+        double gap = cormp_max(l->c[0] - dev - yhi, ylo - (l->c[0] + dev));
+        cand[i] = (uint8_t)!(gap > 0.5 * l->width_m + 1e-6);
+    }
+}
+
+/* cormp_lane_at() over the lanes marked in cand (the others cannot win). */
+static int lane_at_in(const cormp_world_t *w, const uint8_t cand[CORMP_MAX_LANES], double x, double y)
+{
+    int i, best = -1;
+    double best_d = 1e30;
+    for (i = 0; i < (int)w->n_lane; i++) {
+        const cormp_lane_t *l = &w->lane[i];
+        double d;
+        if (!cand[i] || x > l->x_end_m) {
+            continue;
+        }
+        d = fabs(y - cormp_lane_y(l, x));
+        if (d <= 0.5 * l->width_m && d < best_d) {
+            best_d = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
 int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
                            int target_lane, double t_lat_s)
 {
@@ -612,6 +656,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
         int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
+        uint8_t cand[CORMP_MAX_LANES] = {0};
+        int cand_ready = 0; /* cand is filled when first needed */
         for (k = 0; k < n; k++) {
             if (!flat && (k % 4 == 0 || k == n - 1)) {
                 /* the peak of v^2 |y''|: every 4th sample is enough for a
@@ -622,7 +668,11 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
                 fabs(tr->y[k] - cormp_lane_y(l0, tr->s[k])) <= 0.5 * l0->width_m) {
                 tr->lane[k] = (int8_t)target_lane; /* keep-lane: still in its lane */
             } else {
-                tr->lane[k] = (int8_t)cormp_lane_at(w, tr->s[k], tr->y[k]);
+                if (!cand_ready) {
+                    lanes_within(w, tr, n, cand);
+                    cand_ready = 1;
+                }
+                tr->lane[k] = (int8_t)lane_at_in(w, cand, tr->s[k], tr->y[k]);
             }
         }
         tr->a_lat_peak_mps2 = alat;
