@@ -318,6 +318,12 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
 {
     int same = pf->m == CORMP_M_KLA;
     double dt = p->dt_s, a_prev = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
+    /* the parameters in locals: the stores into tr below could alias them
+     * for the compiler, which would reload them at every sample */
+    const double acc = p->accel_mps2, dec = p->decel_mps2, a_min = p->a_min_mps2, a_max = p->a_max_mps2;
+    const double j_lo = p->jerk_min_mps3 * dt, j_hi = p->jerk_max_mps3 * dt;
+    const double cap = pf->cap, kld_vl = pf->kld_vl, b_stop = pf->b_stop;
+    const int m = pf->m, kld_follow = pf->kld_follow, target_free = pf->target_free;
     double s = 0.0, v = w->ego.speed_mps, amax_abs = 0.0;
     int k, lateral = is_lateral(pf->m);
     for (k = 0; k < n; k++) {
@@ -330,33 +336,33 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
             break;
         }
         lead = lead_at(sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
-        switch (pf->m) {
+        switch (m) {
         case CORMP_M_KLA:
-            at = cormp_max(cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v)), -p->decel_mps2);
+            at = cormp_max(cormp_min(acc, CORMP_SPEED_GAIN * (cap - v)), -dec);
             break;
         case CORMP_M_KLS:
             at = 0.0;
             break;
         case CORMP_M_KLD:
-            if (pf->kld_follow) {
-                if (v > pf->kld_vl && lead) {
+            if (kld_follow) {
+                if (v > kld_vl && lead) {
                     double dd = gap - (p->time_gap_s * v + p->standstill_gap_m);
-                    double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -p->a_min_mps2;
-                    at = -cormp_clamp(b, p->decel_mps2, -p->a_min_mps2);
+                    double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -a_min;
+                    at = -cormp_clamp(b, dec, -a_min);
                 } else {
                     at = 0.0;
                 }
             } else {
-                at = -p->decel_mps2;
+                at = -dec;
             }
             break;
         case CORMP_M_STOP:
-            at = -pf->b_stop;
+            at = -b_stop;
             break;
         default: /* lane changes */
-            at = pf->target_free ? cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v))
-                                 : cormp_min(0.0, CORMP_SPEED_GAIN * (pf->cap - v));
-            at = cormp_max(at, -p->decel_mps2);
+            at = target_free ? cormp_min(acc, CORMP_SPEED_GAIN * (cap - v))
+                                 : cormp_min(0.0, CORMP_SPEED_GAIN * (cap - v));
+            at = cormp_max(at, -dec);
             break;
         }
         if (lead) {
@@ -368,11 +374,11 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
         } else {
             same = same && at == 0.0;
         }
-        at = cormp_clamp(at, p->a_min_mps2, p->a_max_mps2);
+        at = cormp_clamp(at, a_min, a_max);
         if (v <= 0.0 && at <= 0.0) {
             a = 0.0; /* holding at standstill */
         } else {
-            a = a_prev + cormp_clamp(at - a_prev, p->jerk_min_mps3 * dt, p->jerk_max_mps3 * dt);
+            a = a_prev + cormp_clamp(at - a_prev, j_lo, j_hi);
         }
         if (v + a * dt < 0.0) {
             double ts = -v / a;
