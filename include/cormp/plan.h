@@ -156,6 +156,10 @@ typedef struct {
 
 typedef struct {
     uint16_t n_samples;           /* samples per trajectory (horizon / dt + 1) */
+    double m0;                    /* tan of the ego's heading relative to its lane (clamped to +-1 rad) */
+    double g_unc[CORMP_MAX_SAMPLES]; /* growth of an object's position uncertainty at t = k * dt */
+    double g_lat[CORMP_MAX_SAMPLES]; /* the same, capped laterally at growth_lat_max_m */
+    double u[CORMP_MAX_SAMPLES];     /* Bezier parameter of sample k, k / (n - 1) */
     int8_t lane_of_rel[2 * CORMP_MAX_LANES + 1]; /* world.lane index of rel -8..+8, -1 none */
     int8_t ego_lane;              /* world.lane index of rel 0 */
     int8_t ap_lane;               /* world.lane index of the a-priori lane */
@@ -179,6 +183,10 @@ typedef struct {
      * k on the estimate's path, where the ego's front meets the object's
      * rear: 0 not computed yet, 1 in the way, 2 clear (shared by the four) */
     uint8_t est_lead_memo[CORMP_MAX_OBJECTS][CORMP_MAX_SAMPLES];
+    /* over the estimate's candidates from position c on: the smallest x at
+     * t = 0 and the smallest x travel over the horizon (their x at sample k
+     * is at least est_sx0[c] + u_k est_sd[c]) */
+    double est_sx0[CORMP_MAX_OBJECTS], est_sd[CORMP_MAX_OBJECTS];
     /* KLA's profile this cycle is also KLS's: at every sample either KLA's
      * target acceleration was 0 or the lead-following law was below both
      * targets (so KLS's trajectory is a copy of KLA's) */

@@ -94,6 +94,9 @@ typedef struct {
     double range;             /* max |y(s) - y(0)| over the table */
     double lead_hx_max;       /* largest half length among the lead candidates */
     uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
+    const double *sx0, *sd;   /* lead_bounds() of the candidates */
+    const double *u;          /* u_k = k / (n - 1) as in the prediction (the scene's) */
+    double hx_e, hy_e;        /* the ego's half length, half width + inflate_lat_m */
 } path_t;
 
 static double beta(double u)
@@ -133,8 +136,33 @@ static void path_table(path_t *pa, double s_max)
     pa->s_max = cormp_max(s_max, 1.0);
     pa->inv_ds = (double)PATH_TAB / pa->s_max;
     double lo, hi;
-    for (j = 0; j <= PATH_TAB; j++) {
-        pa->tab[j] = path_y(pa, (double)j * pa->s_max / (double)PATH_TAB);
+    {
+        /* path_y() at each point, with the path's constants in locals and
+         * the two keep-lane / lane-change forms apart, so that the loop
+         * has no branch and no reload (the same operations in the same
+         * order) */
+        const cormp_lane_t *l0 = pa->l0, *lt = pa->lt;
+        const double sm = pa->s_max, D = pa->D, off0 = pa->off0, m0 = pa->m0;
+        double ys[PATH_TAB + 1];
+        if (lt == l0) {
+            for (j = 0; j <= PATH_TAB; j++) {
+                double sj = (double)j * sm / (double)PATH_TAB;
+                double u = cormp_clamp(sj / D, 0.0, 1.0);
+                double b = beta(u);
+                double y0 = cormp_lane_y(l0, sj);
+                ys[j] = y0 + (1.0 - b) * off0 + b * 0.0 + m0 * D * u * (1.0 - u) * (1.0 - u);
+            }
+        } else {
+            for (j = 0; j <= PATH_TAB; j++) {
+                double sj = (double)j * sm / (double)PATH_TAB;
+                double u = cormp_clamp(sj / D, 0.0, 1.0);
+                double b = beta(u);
+                double y0 = cormp_lane_y(l0, sj);
+                double dl = cormp_lane_y(lt, sj) - y0;
+                ys[j] = y0 + (1.0 - b) * off0 + b * dl + m0 * D * u * (1.0 - u) * (1.0 - u);
+            }
+        }
+        memcpy(pa->tab, ys, sizeof ys);
     }
     lo = hi = pa->tab[0];
     for (j = 1; j <= PATH_TAB; j++) {
@@ -200,22 +228,40 @@ static int lead_candidates(const cormp_params_t *p, const cormp_world_t *w, cons
     return c;
 }
 
+/* Lower bounds on the x of the candidates from position c on at any
+ * sample: a prediction's x at sample k is x0 + D u_k (recognition.c), so it
+ * is at least sx0[c] + u_k sd[c] with sx0 and sd the smallest x0 and D
+ * from c on (rounding keeps the order: u_k >= 0, the same u_k and the same
+ * operations). */
+static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const uint8_t *idx, int nc, int n,
+                        double *sx0, double *sd)
+{
+    int c;
+    double T = (double)(n - 1) * p->dt_s; /* as in the prediction */
+    for (c = nc - 1; c >= 0; c--) {
+        const cormp_pred_t *pr = &sc->pred[idx[c]];
+        double x0 = pr->x[0], D = pr->vx * T;
+        sx0[c] = c == nc - 1 ? x0 : cormp_min(x0, sx0[c + 1]);
+        sd[c] = c == nc - 1 ? D : cormp_min(D, sd[c + 1]);
+    }
+}
+
 /* Nearest lead at sample k: the nearest object ahead that is in the way
  * where the ego's path meets it (the path's y where the ego's front reaches
  * the object's rear), or any object in a lane change's target lane. Returns 1
  * and fills gap and speed. */
-static inline int lead_at(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+static inline int lead_at(const cormp_scene_t *sc,
                           const cormp_traj_t *tr, const path_t *path, int lateral, const uint8_t *idx, int nc, int k,
                           double s, double *gap, double *vl)
 {
     int c, found = 0;
-    double hx_e = 0.5 * w->ego.length_m, hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
+    const double hx_e = path->hx_e, hy_e = path->hy_e, u = path->u[k];
     for (c = 0; c < nc; c++) {
         const cormp_pred_t *pr = &sc->pred[idx[c]];
         double dx = pr->x[k] - s;
         double g;
-        if (found && pr->xmin - s - path->lead_hx_max - hx_e > *gap) {
-            break; /* every later candidate is at least this far */
+        if (found && cormp_max(pr->xmin, path->sx0[c] + path->sd[c] * u) - s - path->lead_hx_max - hx_e > *gap) {
+            break; /* every later candidate is at least this far at this sample */
         }
         if (dx <= 0.0) {
             continue;
@@ -275,6 +321,12 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
 {
     int same = pf->m == CORMP_M_KLA;
     double dt = p->dt_s, a_prev = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
+    /* the parameters in locals: the stores into tr below could alias them
+     * for the compiler, which would reload them at every sample */
+    const double acc = p->accel_mps2, dec = p->decel_mps2, a_min = p->a_min_mps2, a_max = p->a_max_mps2;
+    const double j_lo = p->jerk_min_mps3 * dt, j_hi = p->jerk_max_mps3 * dt;
+    const double cap = pf->cap, kld_vl = pf->kld_vl, b_stop = pf->b_stop;
+    const int m = pf->m, kld_follow = pf->kld_follow, target_free = pf->target_free;
     double s = 0.0, v = w->ego.speed_mps, amax_abs = 0.0;
     int k, lateral = is_lateral(pf->m);
     for (k = 0; k < n; k++) {
@@ -286,34 +338,34 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
             tr->a[k] = a_prev;
             break;
         }
-        lead = lead_at(p, w, sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
-        switch (pf->m) {
+        lead = lead_at(sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
+        switch (m) {
         case CORMP_M_KLA:
-            at = cormp_max(cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v)), -p->decel_mps2);
+            at = cormp_max(cormp_min(acc, CORMP_SPEED_GAIN * (cap - v)), -dec);
             break;
         case CORMP_M_KLS:
             at = 0.0;
             break;
         case CORMP_M_KLD:
-            if (pf->kld_follow) {
-                if (v > pf->kld_vl && lead) {
+            if (kld_follow) {
+                if (v > kld_vl && lead) {
                     double dd = gap - (p->time_gap_s * v + p->standstill_gap_m);
-                    double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -p->a_min_mps2;
-                    at = -cormp_clamp(b, p->decel_mps2, -p->a_min_mps2);
+                    double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -a_min;
+                    at = -cormp_clamp(b, dec, -a_min);
                 } else {
                     at = 0.0;
                 }
             } else {
-                at = -p->decel_mps2;
+                at = -dec;
             }
             break;
         case CORMP_M_STOP:
-            at = -pf->b_stop;
+            at = -b_stop;
             break;
         default: /* lane changes */
-            at = pf->target_free ? cormp_min(p->accel_mps2, CORMP_SPEED_GAIN * (pf->cap - v))
-                                 : cormp_min(0.0, CORMP_SPEED_GAIN * (pf->cap - v));
-            at = cormp_max(at, -p->decel_mps2);
+            at = target_free ? cormp_min(acc, CORMP_SPEED_GAIN * (cap - v))
+                                 : cormp_min(0.0, CORMP_SPEED_GAIN * (cap - v));
+            at = cormp_max(at, -dec);
             break;
         }
         if (lead) {
@@ -325,11 +377,11 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
         } else {
             same = same && at == 0.0;
         }
-        at = cormp_clamp(at, p->a_min_mps2, p->a_max_mps2);
+        at = cormp_clamp(at, a_min, a_max);
         if (v <= 0.0 && at <= 0.0) {
             a = 0.0; /* holding at standstill */
         } else {
-            a = a_prev + cormp_clamp(at - a_prev, p->jerk_min_mps3 * dt, p->jerk_max_mps3 * dt);
+            a = a_prev + cormp_clamp(at - a_prev, j_lo, j_hi);
         }
         if (v + a * dt < 0.0) {
             double ts = -v / a;
@@ -389,12 +441,57 @@ static double stop_point(const cormp_params_t *p, const cormp_world_t *w, const 
     return best;
 }
 
+/* The lanes that can contain a sample of the trajectory: a lane whose
+ * centre over the samples' x span (within c0 +- |c1| X + |c2| X^2 + |c3| X^3,
+ * X the largest |x| it is evaluated at) stays farther than half its width
+ * (plus 1e-6 m for rounding) from every sample's y contains none. */
+static void lanes_within(const cormp_world_t *w, const cormp_traj_t *tr, int n, uint8_t cand[CORMP_MAX_LANES])
+{
+    int i, k;
+    double ylo = tr->y[0], yhi = tr->y[0], slo = tr->s[0], shi = tr->s[0];
+    for (k = 1; k < n; k++) {
+        ylo = cormp_min(ylo, tr->y[k]);
+        yhi = cormp_max(yhi, tr->y[k]);
+        slo = cormp_min(slo, tr->s[k]);
+        shi = cormp_max(shi, tr->s[k]);
+    }
+    for (i = 0; i < (int)w->n_lane; i++) {
+        const cormp_lane_t *l = &w->lane[i];
+        double X = cormp_max(fabs(cormp_clamp(slo, l->x_start_m, l->x_end_m)),
+                             fabs(cormp_clamp(shi, l->x_start_m, l->x_end_m)));
+        double dev = X * (fabs(l->c[1]) + X * (fabs(l->c[2]) + X * fabs(l->c[3])));
+        double gap = cormp_max(l->c[0] - dev - yhi, ylo - (l->c[0] + dev));
+        cand[i] = (uint8_t)!(gap > 0.5 * l->width_m + 1e-6);
+    }
+}
+
+/* cormp_lane_at() over the lanes marked in cand (the others cannot win). */
+static int lane_at_in(const cormp_world_t *w, const uint8_t cand[CORMP_MAX_LANES], double x, double y)
+{
+    int i, best = -1;
+    double best_d = 1e30;
+    for (i = 0; i < (int)w->n_lane; i++) {
+        const cormp_lane_t *l = &w->lane[i];
+        double d;
+        if (!cand[i] || x > l->x_end_m) {
+            continue;
+        }
+        d = fabs(y - cormp_lane_y(l, x));
+        if (d <= 0.5 * l->width_m && d < best_d) {
+            best_d = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
 int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
                            int target_lane, double t_lat_s)
 {
     cormp_traj_t *tr = &sc->traj[m];
     int n = (int)sc->n_samples, k, nc;
     uint8_t idx[CORMP_MAX_OBJECTS];
+    double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
     prof_t pf;
     path_t path;
     double v0 = w->ego.speed_mps, T = (double)(n - 1) * p->dt_s, D;
@@ -413,8 +510,11 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     path.l0 = l0;
     path.lt = lt;
     path.off0 = -cormp_lane_y(l0, 0.0);
-    path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    path.m0 = sc->m0;
     path.D = cormp_max(1.0, v0 * t_lat_s);
+    path.u = sc->u;
+    path.hx_e = hx_e;
+    path.hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
@@ -430,12 +530,17 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         memcpy(idx, sc->est_idx, (size_t)nc);
         path.lead_hx_max = sc->est_hx_max;
         path.memo = sc->est_lead_memo;
+        path.sx0 = sc->est_sx0;
+        path.sd = sc->est_sd;
     } else {
         path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
         for (k = 0; k < n; k++) {
             tr->y[k] = path_y_fast(&path, tr->s[k]); /* estimate: the table is close enough */
         }
         nc = lead_candidates(p, w, sc, tr, n, idx, &path.lead_hx_max);
+        lead_bounds(p, sc, idx, nc, n, sx0, sd);
+        path.sx0 = sx0;
+        path.sd = sd;
         if (target_lane == sc->ego_lane) {
             sc->est_d = path.D;
             sc->est_smax = path.s_max;
@@ -448,13 +553,15 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             sc->est_hx_max = path.lead_hx_max;
             memset(sc->est_lead_memo, 0, (size_t)nc * sizeof sc->est_lead_memo[0]);
             path.memo = sc->est_lead_memo;
+            memcpy(sc->est_sx0, sx0, (size_t)nc * sizeof sx0[0]);
+            memcpy(sc->est_sd, sd, (size_t)nc * sizeof sd[0]);
             sc->est_valid = 1;
         }
     }
 
     if (m == CORMP_M_KLD) {
         double gap = 0.0, vl = 0.0;
-        if (lead_at(p, w, sc, tr, &path, 0, idx, nc, 0, 0.0, &gap, &vl) && vl < v0) {
+        if (lead_at(sc, tr, &path, 0, idx, nc, 0, 0.0, &gap, &vl) && vl < v0) {
             pf.kld_follow = 1;
             pf.kld_vl = vl;
         }
@@ -567,6 +674,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
         int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
+        uint8_t cand[CORMP_MAX_LANES] = {0};
+        int cand_ready = 0; /* cand is filled when first needed */
         for (k = 0; k < n; k++) {
             if (!flat && (k % 4 == 0 || k == n - 1)) {
                 /* the peak of v^2 |y''|: every 4th sample is enough for a
@@ -577,7 +686,11 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
                 fabs(tr->y[k] - cormp_lane_y(l0, tr->s[k])) <= 0.5 * l0->width_m) {
                 tr->lane[k] = (int8_t)target_lane; /* keep-lane: still in its lane */
             } else {
-                tr->lane[k] = (int8_t)cormp_lane_at(w, tr->s[k], tr->y[k]);
+                if (!cand_ready) {
+                    lanes_within(w, tr, n, cand);
+                    cand_ready = 1;
+                }
+                tr->lane[k] = (int8_t)lane_at_in(w, cand, tr->s[k], tr->y[k]);
             }
         }
         tr->a_lat_peak_mps2 = alat;
@@ -633,6 +746,20 @@ static int rule_speed(const cormp_params_t *p, const cormp_world_t *w, const cor
                       const cormp_traj_t *tr)
 {
     int k, n = (int)sc->n_samples;
+    double v_top = -1e300, lim_low = 1e300;
+    /* At or below the lowest limit of any lane all along (the usual case):
+     * no sample can be over its lane's limit (a NaN sample is never over it,
+     * here or below). */
+    for (k = 0; k < n; k++) {
+        v_top = tr->v[k] > v_top ? tr->v[k] : v_top;
+    }
+    for (k = 0; k < (int)w->n_lane; k++) {
+        double lim = w->lane[k].speed_limit_mps + p->speed_tol_mps + 1e-9;
+        lim_low = lim < lim_low ? lim : lim_low;
+    }
+    if (v_top <= lim_low) {
+        return CORMP_REJ_NONE;
+    }
     for (k = 0; k < n; k++) {
         int l = tr->lane[k] >= 0 ? tr->lane[k] : sc->ego_lane;
         if (tr->v[k] > w->lane[l].speed_limit_mps + p->speed_tol_mps + 1e-9) {
@@ -653,8 +780,15 @@ static int rule_dynamics(const cormp_params_t *p, const cormp_scene_t *sc, int m
     if (tr->dyn_fail) {
         return CORMP_REJ_DYNAMICS;
     }
-    for (k = 0; k + 1 < n; k++) {
-        if (tr->a[k] < p->a_min_mps2 - 1e-9 || tr->a[k] > p->a_max_mps2 + 1e-9) {
+    {
+        /* the lowest and highest acceleration against the bounds (a NaN
+         * sample is skipped, as the comparisons skip it) */
+        double lo = p->a_min_mps2 - 1e-9, hi = p->a_max_mps2 + 1e-9, a_lo = lo, a_hi = hi;
+        for (k = 0; k + 1 < n; k++) {
+            a_lo = tr->a[k] < a_lo ? tr->a[k] : a_lo;
+            a_hi = tr->a[k] > a_hi ? tr->a[k] : a_hi;
+        }
+        if (a_lo < lo || a_hi > hi) {
             return CORMP_REJ_DYNAMICS;
         }
     }
@@ -757,6 +891,15 @@ static inline double reach_of(double d, double c, double safety, double ttc_min,
     return cormp_min(r, far);
 }
 
+/* The same for a follower, which only matters through mu_lon (no overlap,
+ * TTC or gap is taken against it): a sample whose clearance exceeds this has
+ * gap / d >= safety for every d up to the largest RSS distance d_max in
+ * play. Never above the bound `far` computed without it. */
+static inline double follower_reach(double d_max, double safety, double unc_max, double far)
+{
+    return cormp_min(safety * d_max * (1.0 + 1e-9) + unc_max + 1e-9, far);
+}
+
 /* One pass over the predicted objects: collision, TTC, min gap and the
  * safety resource (evaluation.c documents its formula). Objects whose whole
  * sweep stays laterally clear of the ego's sweep by more than the largest
@@ -779,15 +922,15 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     path.l0 = &w->lane[sc->ego_lane];
     path.lt = &w->lane[tr->target_lane];
     path.off0 = -cormp_lane_y(path.l0, 0.0);
-    path.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+    path.m0 = sc->m0;
     path.D = tr->lc_dist_m;
     path.s_max = tr->path_smax_m;
     path.inv_ds = (double)PATH_TAB / path.s_max;
     memcpy(path.tab, tr->ytab, sizeof path.tab);
+    double tlo = path.tab[0], thi = path.tab[0];
     {
         /* a path that stays within 5 cm laterally: the meeting point is
          * where the ego is now, no table lookup needed */
-        double tlo = path.tab[0], thi = path.tab[0];
         for (k = 1; k <= PATH_TAB; k++) {
             tlo = cormp_min(tlo, path.tab[k]);
             thi = cormp_max(thi, path.tab[k]);
@@ -814,18 +957,16 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     }
     /* Per-sample terms shared by every object: uncertainty growth, and the
      * ego's halves of the RSS distance (as the rear and as the front car). */
-    double g_unc[CORMP_MAX_SAMPLES], g_lat[CORMP_MAX_SAMPLES], rr_ego[CORMP_MAX_SAMPLES], rf_ego[CORMP_MAX_SAMPLES];
+    const double *g_unc = sc->g_unc, *g_lat = sc->g_lat; /* the same for every maneuver */
+    double rr_ego[CORMP_MAX_SAMPLES], rf_ego[CORMP_MAX_SAMPLES];
     for (k = 0; k < n; k++) {
-        double t = (double)k * p->dt_s;
-        g_unc[k] = p->growth_mps * t;
-        g_lat[k] = cormp_min(g_unc[k], p->growth_lat_max_m);
         rr_ego[k] = cormp_rss_rear(p, tr->v[k]);
         rf_ego[k] = cormp_rss_front(p, tr->v[k]);
     }
-    for (k = 0; k <= PATH_TAB; k++) { /* meeting points lie on the path beyond the horizon too */
-        ylo = cormp_min(ylo, path.tab[k]);
-        yhi = cormp_max(yhi, path.tab[k]);
-    }
+    /* meeting points lie on the path beyond the horizon too (its table's
+     * bounds; a -0/+0 bound cannot matter: hy_e > 0 is added first) */
+    ylo = cormp_min(ylo, tlo);
+    yhi = cormp_max(yhi, thi);
     const double rr_hi = cormp_rss_rear(p, v_hi), rf_lo = cormp_rss_front(p, v_lo);
     /* Objects laterally within reach, nearest first (insertion sort). */
     for (i = 0; i < (int)sc->n_pred; i++) {
@@ -872,10 +1013,16 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
          * clearance not below the min gap cannot lower it either. */
         const double d_a = cormp_max(rr_hi - rf_obj, 0.0), d_b = cormp_max(rr_obj - rf_lo, 0.0);
         const double c_a = v_hi - pr->vx, c_b = pr->vx - v_lo;
-        const double thr_a = cormp_min(far_ahead, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
-                                                               far_ahead),
-                                                      gap_min));
-        const double thr_b = reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind);
+        double thr_a = cormp_min(far_ahead, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
+                                                         far_ahead),
+                                                gap_min));
+        double thr_b = reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind);
+        if (pr->follower) {
+            /* no overlap, TTC or gap is taken against a follower: only a
+             * clearance below safety * d (plus the uncertainty) can matter */
+            thr_a = follower_reach(d_a, safety, unc_max, thr_a);
+            thr_b = follower_reach(d_b, safety, unc_max, thr_b);
+        }
         /* whole object out of reach along x over the horizon */
         if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > thr_a || 0.0 - pr->xmax - pr->hx - hx_e > thr_b) {
             continue;
@@ -887,6 +1034,45 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         latc0 = fabs(pr->y[0] - tr->y[0]) - pr->hy - hy_e;
         if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < p->inflate_lon_m + pr->unc0_m) {
             lat_cap = 0.5 * latc0;
+        }
+        if (pr->follower && n > 1) {
+            /* A follower only matters through the safety resource (no
+             * overlap, TTC or gap is taken against it): the minimum over its
+             * samples, in any order. Its last sample (its nearest when it
+             * closes in) is taken first, the same arithmetic as in the loop
+             * below (which takes it again: a minimum does not change), and
+             * the bounds are tightened by what it gives, so that the loop
+             * skips the samples that cannot go below it. */
+            double dx, lonc, ulat, latc, lat_meet, mu_lat;
+            k = n - 1;
+            dx = pr->x[k] - tr->s[k];
+            lonc = fabs(dx) - pr->hx - hx_e;
+            if (lonc <= (dx > 0.0 ? thr_a : thr_b)) {
+                ulat = pr->unc0_m + g_lat[k];
+                latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+                lat_meet = latc;
+                if (dx > 0.0 && curved && latc - path.range < lat_need + ulat) {
+                    double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
+                    lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
+                }
+                mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0
+                                                          : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+                if (mu_lat < safety) {
+                    double gap = lonc - (pr->unc0_m + g_unc[k]), d, mu_lon;
+                    if (gap <= 0.0) {
+                        mu_lon = 0.0;
+                    } else {
+                        d = dx > 0.0 ? rr_ego[k] - rf_obj : rr_obj - rf_ego[k];
+                        mu_lon = d <= 0.0 ? 1.0 : (gap >= d ? 1.0 : gap / d);
+                    }
+                    mu_lon = cormp_max(mu_lon, mu_lat);
+                    if (mu_lon < safety) {
+                        safety = mu_lon;
+                        thr_a = follower_reach(d_a, safety, unc_max, thr_a);
+                        thr_b = follower_reach(d_b, safety, unc_max, thr_b);
+                    }
+                }
+            }
         }
         /* Coarse skip along x: the longitudinal clearance changes by at most
          * `rate` per sample (the object's constant step in x against the
@@ -1043,7 +1229,7 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
         pa.l0 = &w->lane[sc->ego_lane];
         pa.lt = &w->lane[target];
         pa.off0 = -cormp_lane_y(pa.l0, 0.0);
-        pa.m0 = tan(cormp_clamp(w->ego.heading_rad, -1.0, 1.0));
+        pa.m0 = sc->m0;
         pa.D = D;
         y3 = path_y(&pa, D);
         /* Bezier form of the path: end points, and inner points along the
