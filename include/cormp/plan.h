@@ -31,8 +31,10 @@ typedef enum {
     CORMP_REJ_RED_LIGHT = 10,  /* would cross a stop line on red (or unknown) */
     CORMP_REJ_AMBER_LIGHT = 11,/* would cross on amber although stopping is comfortable */
     CORMP_REJ_CROSSWALK = 12,  /* would enter a crosswalk with a pedestrian on or about to enter it */
-    CORMP_REJ_COLLISION = 13,  /* inflated footprints overlap a predicted object */
-    CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s */
+    CORMP_REJ_COLLISION = 13,  /* inflated footprints overlap a predicted object (not for a trajectory
+                                  that keeps a standing ego standing: the object moves into it or
+                                  overlaps it already, and standing is all the ego can do) */
+    CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s (the same exception) */
     CORMP_REJ_NUMERIC = 15,    /* V, a mu, the trajectory or a control point is not finite (a second
                                   line of defence behind validation: a NaN is never chosen) */
     CORMP_REJ_COUNT = 16

@@ -232,12 +232,22 @@ static inline int lead_at(const cormp_params_t *p, const cormp_world_t *w, const
                     continue;
                 }
             } else {
-                double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_e;
+                /* Side by side now and laterally clear by less than the margin:
+                 * the same margin as the collision rule's (half of the present
+                 * clearance), or an object the collision rule lets the ego pass
+                 * (a car stopped across the ego's path just short of it) would
+                 * still be a lead at a negative gap and hold the ego at standstill. */
+                double hy_need = hy_e;
+                double latc0 = fabs(pr->y[0] - path->tab[0]) - pr->hy - 0.5 * w->ego.width_m;
+                if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < p->inflate_lon_m + pr->unc0_m) {
+                    hy_need = 0.5 * w->ego.width_m + cormp_min(p->inflate_lat_m, 0.5 * latc0);
+                }
+                double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_need;
                 int clear = off >= path->range; /* clear of anything the path can reach */
                 if (!clear) {
                     y_meet = path->curved ? path_y_fast(path, g >= 0.0 ? pr->x[k] - pr->hx - hx_e : s)
                                           : path->tab[0];
-                    clear = fabs(pr->y[k] - y_meet) >= pr->hy + hy_e;
+                    clear = fabs(pr->y[k] - y_meet) >= pr->hy + hy_need;
                 }
                 if (memo != NULL) {
                     *memo = (uint8_t)(clear ? 2 : 1);
@@ -762,6 +772,14 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     double ttc_min = CORMP_FAR, gap_min = CORMP_FAR, safety = 1.0;
     int ttc_ahead = 0;
     double margin = cormp_max(p->safe_lat_m, p->inflate_lat_m);
+    /* The ego at standstill and staying there (STOP, or a keep-lane profile
+     * held at 0 behind a lead): an overlap with this trajectory is an object
+     * moving into the standing ego, or one that overlaps it already now. No
+     * maneuver of the ego's avoids either by standing still less, and the
+     * none-feasible fallback would be this same standstill under an emergency
+     * flag: such overlaps and TTCs are recorded (safety 0, ttc_min_s) but do
+     * not reject it. A maneuver that moves the ego is judged as always. */
+    const int standing = w->ego.speed_mps < CORMP_STOPPED_MPS && tr->s[n - 1] <= CORMP_STANDING_M;
     path_t path;
     memset(&path, 0, sizeof path);
     path.l0 = &w->lane[sc->ego_lane];
@@ -921,6 +939,10 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             if (!pr->follower && latc < lat_m) {
                 double closing = dx > 0.0 ? tr->v[k] - pr->vx : pr->vx - tr->v[k];
                 if (lonc < p->inflate_lon_m + unc) {
+                    if (standing) {
+                        safety = 0.0; /* recorded, not a rejection (see `standing`) */
+                        continue;
+                    }
                     collide = 1; /* rejected: the remaining objects cannot change that */
                     tr->col_k = (int16_t)k;
                     tr->threat_ahead = (uint8_t)(dx - pr->hx > 0.0); /* its rear ahead of the ego's centre */
@@ -966,7 +988,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     if (collide) {
         return CORMP_REJ_COLLISION;
     }
-    if (ttc_min < p->ttc_min_s) {
+    if (ttc_min < p->ttc_min_s && !standing) {
         return CORMP_REJ_TTC;
     }
     return CORMP_REJ_NONE;

@@ -10,6 +10,8 @@
 /* Fixed design constants (not parameters: they shape the models, not the
  * behaviour a user tunes). Each is explained where it is used. */
 #define CORMP_STOPPED_MPS 0.5      /* an object slower than this is "stopped" */
+#define CORMP_STANDING_M 0.25      /* an ego slower than CORMP_STOPPED_MPS whose trajectory travels at most
+                                      this over the horizon is standing (rule_objects) */
 #define CORMP_CW_INFLATE_M 0.5     /* crosswalk span inflation for occupancy */
 #define CORMP_LC_SLOPE_MAX 0.3     /* steepest lane change path slope dy/dx (about 17 deg) */
 #define CORMP_SPEED_GAIN 1.0       /* 1/s: a = gain * (v_target - v) near a target speed */

@@ -294,7 +294,12 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
     }
     /* Crosswalk occupancy: a pedestrian or bicycle inside the inflated span
      * now or at any sample of its straight-line prediction. All VRUs count,
-     * not only the selected ones. */
+     * not only the selected ones. A VRU standing still (slower than
+     * CORMP_STOPPED_MPS) counts only when it stands on the crossing (its
+     * position inside the span itself): one waiting on the kerb for its own
+     * signal is not on it, and taking it for one would hold the ego (even
+     * inside a junction) for as long as it waits; once it walks off the kerb
+     * its prediction enters the inflated span and the crossing is occupied. */
     for (k = 0; k < (int)w->n_crosswalk; k++) {
         const cormp_crosswalk_t *c = &w->crosswalk[k];
         for (i = 0; i < (int)w->n_obj && !sc->cw_occupied[k]; i++) {
@@ -303,6 +308,9 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
             double m = CORMP_CW_INFLATE_M + 0.5 * cormp_max(o->length_m, o->width_m);
             if (!is_vru(o->cls) || o->exist_prob < p->min_exist_prob) {
                 continue;
+            }
+            if (hypot(o->vx_mps, o->vy_mps) < CORMP_STOPPED_MPS) {
+                m = 0.0; /* standing: on the crossing or not, where it stands */
             }
             for (j = 0; j < n; j++) {
                 double t = (double)j * p->dt_s;
