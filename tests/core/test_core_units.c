@@ -592,6 +592,102 @@ static void pedestrian_on_crosswalk_rejects_crossing_crosswalk(void **state)
     assert_true(out.eval[CORMP_M_KLS].feasible);
 }
 
+/* A pedestrian standing still on the kerb, just beyond the crossing's edge
+ * (waiting for its own signal): the crossing is free and the ego may cross;
+ * the same pedestrian walking off the kerb onto it, or standing on it,
+ * occupies it and the ego stops before it. */
+static void pedestrian_waiting_on_the_kerb_leaves_the_crosswalk_free_walking_off_it_occupies_it(void **state)
+{
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = 8.0;
+    w.n_crosswalk = 1;
+    w.crosswalk[0].x_near_m = 30.0;
+    w.crosswalk[0].x_far_m = 34.0;
+    w.crosswalk[0].y_right_m = -5.0;
+    w.crosswalk[0].y_left_m = 5.0;
+    add_obj(CORMP_CLASS_PEDESTRIAN, 32.0, 5.3, 0.0, 0.0); /* 0.3 m beyond the left edge, standing */
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(ctx.scene.cw_occupied[0], 0);
+    assert_true(out.eval[CORMP_M_KLA].feasible);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+    /* it steps off the kerb toward the road at walking pace */
+    w.obj[0].vy_mps = -1.2;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(ctx.scene.cw_occupied[0], 1);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_CROSSWALK);
+    assert_true(out.maneuver == CORMP_M_STOP || out.maneuver == CORMP_M_KLD); /* slows, short of it */
+    assert_true(out.eval[out.maneuver].end_s_m + 2.3 <= 30.0);
+    assert_true(out.eval[CORMP_M_STOP].end_s_m + 2.3 <= 30.0);
+    /* standing still again, but on the crossing */
+    w.obj[0].vy_mps = 0.0;
+    w.obj[0].y_m = 4.7;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(ctx.scene.cw_occupied[0], 1);
+    assert_int_equal(rej(CORMP_M_KLS), CORMP_REJ_CROSSWALK);
+}
+
+/* The ego standing (inside a junction, say) and a car crossing in front of
+ * it, 0.3 m from its front bumper: moving off would hit it, and standing
+ * still is all the ego can do about a car moving into it. STOP stays
+ * feasible and is the normal decision, not the emergency fallback; the
+ * rolling ego's STOP (it travels) is rejected as before. */
+static void standing_ego_with_a_car_moving_into_it_keeps_stop_feasible_not_the_fallback(void **state)
+{
+    cormp_object_t *o;
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = 0.0;
+    o = add_obj(CORMP_CLASS_CAR, 2.3 + 0.3 + 0.95, -5.0, 0.0, 2.0); /* crossing from the right */
+    o->heading_rad = 1.5707963267948966;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_KLA), CORMP_REJ_COLLISION);
+    assert_true(out.eval[CORMP_M_STOP].feasible);
+    assert_int_equal(out.fallback, CORMP_FB_NONE);
+    assert_true(out.maneuver == CORMP_M_STOP || out.maneuver == CORMP_M_KLS || out.maneuver == CORMP_M_KLD);
+    NEAR(out.eval[out.maneuver].end_s_m, 0.0, 1e-9);
+    assert_int_equal(out.eval[CORMP_M_STOP].state[CORMP_R_SAFETY], CORMP_S_LOSS); /* recorded */
+    /* the same car with the ego rolling at 3 m/s: STOP travels and is judged as always */
+    assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+    w.ego.speed_mps = 3.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_STOP), CORMP_REJ_COLLISION);
+    assert_int_equal(out.fallback, CORMP_FB_NONE_FEASIBLE);
+}
+
+/* A car stopped across the ego's path just short of it (turned 72 degrees,
+ * its box 0.15 m clear of the ego's side, beside the ego's front): the
+ * collision rule lets the standing ego pass with half of that clearance, and
+ * the lead-following law must agree, or it holds the ego behind it at a
+ * negative gap (KLA no faster than KLS, for ever). */
+static void car_stopped_across_the_path_just_short_of_the_ego_does_not_hold_it(void **state)
+{
+    cormp_object_t *o;
+    double hy;
+    (void)state;
+    road(1, 0);
+    w.ego.speed_mps = 0.0;
+    w.ego.length_m = 5.0;
+    w.ego.width_m = 1.8;
+    o = add_obj(CORMP_CLASS_CAR, 3.08, 0.0, 0.0, 0.0);
+    o->length_m = 5.0;
+    o->width_m = 1.8;
+    o->heading_rad = 1.25;
+    hy = 2.5 * sin(1.25) + 0.9 * cos(1.25);
+    o->y_m = -(hy + 0.9 + 0.15);
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLA].feasible);
+    assert_int_equal(out.maneuver, CORMP_M_KLA);
+    assert_true(out.accel_cmd_mps2 > 0.0);
+    assert_true(out.eval[CORMP_M_KLA].target_speed_mps > 2.0);
+    /* 0.15 m into the ego's path instead: it is in the way, the ego stays */
+    o->y_m = -(hy + 0.9 - 0.15);
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_KLA].reject == CORMP_REJ_COLLISION || out.eval[CORMP_M_KLA].target_speed_mps < 0.1);
+    assert_true(out.accel_cmd_mps2 <= 0.0);
+}
+
 static void car_beside_the_ego_rejects_lane_change_collision(void **state)
 {
     (void)state;
@@ -1372,6 +1468,9 @@ int main(void)
         T(red_and_unknown_lights_rejected_red_light_stop_stays),
         T(amber_with_comfortable_stop_rejected_amber_but_too_close_may_cross),
         T(pedestrian_on_crosswalk_rejects_crossing_crosswalk),
+        T(pedestrian_waiting_on_the_kerb_leaves_the_crosswalk_free_walking_off_it_occupies_it),
+        T(standing_ego_with_a_car_moving_into_it_keeps_stop_feasible_not_the_fallback),
+        T(car_stopped_across_the_path_just_short_of_the_ego_does_not_hold_it),
         T(car_beside_the_ego_rejects_lane_change_collision),
         T(fast_car_closing_in_target_lane_rejects_lane_change_ttc),
         T(nothing_feasible_gives_the_flagged_emergency_fallback),
