@@ -595,6 +595,13 @@ static int rule_lane(const cormp_world_t *w, const cormp_scene_t *sc, int m, int
     if (cormp_lane_really_ends(w, target) && front_end > w->lane[target].x_end_m + 1e-6) {
         return CORMP_REJ_NO_LANE; /* the lane ends within the maneuver */
     }
+    if (is_lateral(m) && target != sc->ap_lane && cormp_lane_really_ends(w, target) &&
+        front_end + tr->lc_dist_m > w->lane[target].x_end_m + 1e-6) {
+        /* a lane that ends (a merge, a turning lane the route does not take)
+         * before the ego, once in it, could change out of it again: it would
+         * be caught at its end (the route's own lane excepted) */
+        return CORMP_REJ_NO_LANE;
+    }
     if (is_lateral(m) && w->lane[target].x_start_m > 0.5 * tr->lc_dist_m) {
         return CORMP_REJ_NO_LANE; /* it begins too far ahead to move into it */
     }

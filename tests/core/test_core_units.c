@@ -336,6 +336,31 @@ static void merging_lane_that_ends_within_the_maneuver_rejected_no_lane(void **s
     assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_NO_LANE);
 }
 
+/* A lane that ends 60 m ahead (a turning lane the route does not take): at
+ * 10 m/s a change into it ends 42 m ahead, inside it, but one more change
+ * out of it would not fit before its end: rejected NO_LANE. The same lane
+ * ending 150 m ahead, or the route's own lane, may be entered. */
+static void lane_change_into_a_lane_that_ends_before_the_ego_could_leave_it_rejected_no_lane(void **state)
+{
+    (void)state;
+    road(2, 0);
+    w.ego.speed_mps = 10.0;
+    w.lane[1].x_end_m = 60.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(out.eval[CORMP_M_CLL].end_s_m + 2.3 < 60.0); /* the maneuver itself ends inside it */
+    assert_int_equal(rej(CORMP_M_CLL), CORMP_REJ_NO_LANE);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    w.lane[1].x_end_m = 150.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(rej(CORMP_M_CLL) != CORMP_REJ_NO_LANE);
+    w.lane[1].x_end_m = 60.0;
+    w.route.valid = 1;
+    w.route.ap_lane_rel = 1;
+    w.route.dist_to_required_m = 50.0;
+    assert_int_equal(step(), CORMP_OK);
+    assert_true(rej(CORMP_M_CLL) != CORMP_REJ_NO_LANE);
+}
+
 static void shoulder_to_the_right_rejected_lane_type(void **state)
 {
     (void)state;
@@ -1455,6 +1480,7 @@ int main(void)
         T(profit_is_the_weighted_sum_of_the_mus),
         T(single_lane_road_lane_changes_rejected_no_lane),
         T(merging_lane_that_ends_within_the_maneuver_rejected_no_lane),
+        T(lane_change_into_a_lane_that_ends_before_the_ego_could_leave_it_rejected_no_lane),
         T(shoulder_to_the_right_rejected_lane_type),
         T(restricted_and_bus_lanes_rejected_restricted),
         T(solid_double_and_road_edge_lines_rejected_solid_line),
