@@ -264,7 +264,7 @@ class SumoScene:
                                  mark_right=cb.MARK_NONE, speed_limit=t.lane.getMaxSpeed(lane)))
         objs = self._objects(pose)
         lights = self._lights(pose, edge, rest, lanes)
-        cws = self._crosswalks(pose)
+        cws = self._crosswalks(pose, next((ln for ln in lanes if ln.rel == 0), None), pose[4])
         route_msg = None
         if not edge.startswith(":"):
             best = [b for b in t.vehicle.getBestLanes(e) if b[0] == lane]
@@ -351,8 +351,8 @@ class SumoScene:
                 out.append((lid, st, x_line))
         return out
 
-    def _crosswalks(self, pose):
-        """Crossings ahead near the ego's path, as boxes in the ego frame."""
+    def _crosswalks(self, pose, ego_lane=None, ego_width=1.8):
+        """Crossings ahead on the ego's path, as boxes in the ego frame."""
         out = []
         for (_cid, shape, w) in self.crossings:
             pts = [self.to_ego(pose, x, y) for (x, y) in shape]
@@ -362,17 +362,57 @@ class SumoScene:
             # the ego's x axis; pedestrians waiting on the walking areas beyond the kerbs are
             # objects, not on the crossing.
             xn, xf = min(xs) - 0.5 * w, max(xs) + 0.5 * w
+            if xf < 0.0 or xn > 60.0 or min(ys) - 0.5 * w > 4.0 or max(ys) + 0.5 * w < -4.0:
+                continue  # not near the path: the sampling below is not needed
             yr, yl = min(ys) + 0.25, max(ys) - 0.25
-            if yl <= yr:
-                continue
+            # Where the ego's body (half its width plus 0.3 m around its lane's centre line) meets
+            # the crossing's area, if it does.
+            near = _corridor_entry(pts, w, ego_lane, 0.5 * ego_width + 0.3) if ego_lane is not None else None
+            across = yl > yr and (xf - xn) <= (yl - yr) * 1.5
+            if not across:
+                # Along the ego's heading: a sidewalk link beside the path, unless the path (a
+                # turn) runs onto it; then its box is that of its whole area.
+                if near is None:
+                    continue
+                yr = min(ys) - 0.5 * w
+                yl = max(ys) + 0.5 * w
             if xf < 0.0 or xn > 60.0 or yr > 4.0 or yl < -4.0:
                 continue
-            # A crossing that runs along the ego's path is a sidewalk link, not across it.
-            if (xf - xn) > (yl - yr) * 1.5:
-                continue
+            if near is not None:
+                # A crossing at an angle to the ego (while it turns) has a box that begins well
+                # before the ego's path reaches it, and the planner takes a crossing whose box
+                # begins behind its front bumper as one it is already on. The box begins where
+                # the ego's path meets its area; its far end and its width stay those of the
+                # whole crossing (whoever is on it).
+                xn = max(xn, near)
+            elif ego_lane is not None:
+                continue  # not on the ego's path
             out.append((xn, xf, yr, yl))
         out.sort(key=lambda q: q[0])
         return out[:cb.MAX_CROSSWALKS]
+
+
+def _corridor_entry(pts, width: float, lane, half: float) -> float | None:
+    """Smallest ego-frame x of a crossing's area (centre line pts widened by half its width)
+    within `half` of the lane's centre line, or None if the area does not come that close."""
+    c = lane.c
+    best = None
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        seg = math.hypot(x1 - x0, y1 - y0)
+        if seg <= 1e-9:
+            continue
+        nx, ny = -(y1 - y0) / seg, (x1 - x0) / seg
+        n_along = max(1, int(seg / 0.4))
+        for i in range(n_along + 1):
+            px, py = x0 + (x1 - x0) * i / n_along, y0 + (y1 - y0) * i / n_along
+            for j in range(7):
+                u = width * (j / 6.0 - 0.5)
+                x, y = px + u * nx, py + u * ny
+                t = min(max(x, lane.x_start), lane.x_end)
+                yc = c[0] + t * (c[1] + t * (c[2] + t * c[3]))
+                if abs(y - yc) <= half and (best is None or x < best):
+                    best = x
+    return best
 
 
 def _local_window(pts, max_deg: float):
@@ -413,11 +453,16 @@ def _until_turn(pts, max_deg: float):
     return out
 
 
-def _seg_dist(px, py, ax, ay, bx, by) -> float:
+def _in_strip(px, py, ax, ay, bx, by, half: float) -> bool:
+    """(px, py) lies on the strip along the segment a-b (between its ends), within half of it."""
     dx, dy = bx - ax, by - ay
     L2 = dx * dx + dy * dy
-    u = 0.0 if L2 <= 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / L2))
-    return math.hypot(px - ax - u * dx, py - ay - u * dy)
+    if L2 <= 0:
+        return False
+    u = ((px - ax) * dx + (py - ay) * dy) / L2
+    if u < 0.0 or u > 1.0:
+        return False
+    return abs((px - ax) * dy - (py - ay) * dx) / math.sqrt(L2) < half
 
 
 def run(kind: str, seed: int, driver: str, planner: cb.Planner | None = None, workdir: Path | None = None,
@@ -544,17 +589,28 @@ def run(kind: str, seed: int, driver: str, planner: cb.Planner | None = None, wo
             if passed and cur_tls[1] in "rR":
                 m["red_light"] += 1
             last_tls = cur_tls
-            # Crosswalk: the ego's front enters a crossing on which a pedestrian walks.
+            # Crosswalk: the ego's front edge (bumper centre or either front corner) enters a
+            # crossing's area (the strip along its centre line, kerb to kerb, half its width to each
+            # side) on which a pedestrian walks. The corners and not a tolerance around the bumper
+            # centre: a stop line lies on the near edge of its crossing, and a car standing 0.5 m
+            # before the line has entered nothing; nor has a corner beside the kerb end of a crossing.
             fx, fy = traci.vehicle.getPosition(ego)
+            fh = math.radians(90.0 - traci.vehicle.getAngle(ego))
+            hw = 0.5 * traci.vehicle.getWidth(ego)
+            front = [(fx, fy), (fx - hw * math.sin(fh), fy + hw * math.cos(fh)),
+                     (fx + hw * math.sin(fh), fy - hw * math.cos(fh))]
             now_on = set()
             for (cid, shape, w) in scene.crossings:
-                d = min(_seg_dist(fx, fy, *shape[k], *shape[k + 1]) for k in range(len(shape) - 1))
-                if d < 0.5 * w + 0.5:
+                if any(_in_strip(px, py, *shape[k], *shape[k + 1], 0.5 * w)
+                       for (px, py) in front for k in range(len(shape) - 1)):
                     now_on.add(cid)
             for cid in now_on - on_cross:
                 peds = [q for q in traci.edge.getLastStepPersonIDs(cid)] if hasattr(traci.edge, "getLastStepPersonIDs") else []
                 if peds:
                     m["crosswalk"] += 1
+                    m.setdefault("crosswalk_log", []).append(
+                        (round(traci.simulation.getTime() - t0, 1), cid, len(peds),
+                         round(traci.vehicle.getSpeed(ego), 1)))
             on_cross = now_on
             le = (traci.vehicle.getRoadID(ego), traci.vehicle.getLaneIndex(ego))
             if prev_lane_edge is not None and le[0] == prev_lane_edge[0] and le[1] != prev_lane_edge[1] \
