@@ -20,7 +20,9 @@
 typedef enum {
     CORMP_REJ_NONE = 0,        /* feasible */
     CORMP_REJ_INPUT = 1,       /* the world snapshot was invalid: nothing is planned on it */
-    CORMP_REJ_NO_LANE = 2,     /* the target lane does not exist (or ends within the maneuver) */
+    CORMP_REJ_NO_LANE = 2,     /* the target lane does not exist (or ends within the maneuver; for a
+                                  change into a lane other than the a-priori one, within the maneuver
+                                  plus one more lane change distance: no way out of it before its end) */
     CORMP_REJ_LANE_TYPE = 3,   /* target lane is a shoulder or emergency lane */
     CORMP_REJ_RESTRICTED = 4,  /* target lane is restricted (bus, HOV, closed) */
     CORMP_REJ_SOLID_LINE = 5,  /* a solid or double line (or road edge) would be crossed */
@@ -31,8 +33,10 @@ typedef enum {
     CORMP_REJ_RED_LIGHT = 10,  /* would cross a stop line on red (or unknown) */
     CORMP_REJ_AMBER_LIGHT = 11,/* would cross on amber although stopping is comfortable */
     CORMP_REJ_CROSSWALK = 12,  /* would enter a crosswalk with a pedestrian on or about to enter it */
-    CORMP_REJ_COLLISION = 13,  /* inflated footprints overlap a predicted object */
-    CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s */
+    CORMP_REJ_COLLISION = 13,  /* inflated footprints overlap a predicted object (not for a trajectory
+                                  that keeps a standing ego standing: the object moves into it or
+                                  overlaps it already, and standing is all the ego can do) */
+    CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s (the same exception) */
     CORMP_REJ_NUMERIC = 15,    /* V, a mu, the trajectory or a control point is not finite (a second
                                   line of defence behind validation: a NaN is never chosen) */
     CORMP_REJ_COUNT = 16
