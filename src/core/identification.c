@@ -1083,7 +1083,8 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double step_x = n > 1 ? (pr->x[n - 1] - pr->x[0]) / (double)(n - 1) : 0.0;
         double rate = cormp_max(fabs(step_x - ds_lo), fabs(step_x - ds_hi)) * 1.001 + 1e-6;
         double inv_rate = 0.0; /* 0.999 / rate, when first needed */
-        const double far_max = cormp_max(thr_a, thr_b) + 1e-6;
+        double far_max = cormp_max(thr_a, thr_b) + 1e-6;
+        double safety0 = safety, ttc0 = ttc_min, gap0 = gap_min; /* what the bounds were made from */
         k = -1;
         while (k < n - 1) { /* a while loop: the skip below moves k on */
             double dx, lonc, unc, ulat, lat_m, latc, lat_meet, mu_lat;
@@ -1152,6 +1153,26 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                 }
                 mu_lon = cormp_max(mu_lon, mu_lat);
                 safety = cormp_min(safety, mu_lon);
+            }
+            if ((k & 15) == 0 && (safety < safety0 || ttc_min < ttc0 || gap_min < gap0)) {
+                /* At samples 0, 16, 32, ... the bounds above again, from the
+                 * results found since they were made: a lead or follower
+                 * that the first samples put at its nearest skips the rest.
+                 * The results only go down, so a sample skipped with the
+                 * tighter bounds could not lower any of them, as above; more
+                 * often than every 16th sample costs more than it skips. */
+                safety0 = safety;
+                ttc0 = ttc_min;
+                gap0 = gap_min;
+                thr_a = cormp_min(thr_a, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
+                                                            far_ahead),
+                                                   gap_min));
+                thr_b = cormp_min(thr_b, reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind));
+                if (pr->follower) {
+                    thr_a = follower_reach(d_a, safety, unc_max, thr_a);
+                    thr_b = follower_reach(d_b, safety, unc_max, thr_b);
+                }
+                far_max = cormp_max(thr_a, thr_b) + 1e-6;
             }
         }
     }
