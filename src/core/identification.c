@@ -665,6 +665,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             if (path.m0 * dyt > 0.0) {
                 D = cormp_max(cormp_min(D, 3.0 * fabs(dyt) / fabs(path.m0)), 0.4 * D);
             }
+        } else {
+            /* keep-lane, not moving toward the centre line: D as planned */
         }
     }
     tr->lc_dist_m = D;
