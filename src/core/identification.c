@@ -96,7 +96,7 @@ typedef struct {
     uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
     const double *sx0, *sd;   /* lead_bounds() of the candidates */
     const double *u;          /* u_k = k / (n - 1) as in the prediction (the scene's) */
-    double hx_e, hy_e;        /* the ego's half length, half width + inflate_lat_m */
+    double hx_e;              /* the ego's half length */
     double hw_e;              /* the ego's half width */
     double inflate_lon, inflate_lat; /* inflate_lon_m, inflate_lat_m */
 } path_t;
@@ -248,6 +248,20 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
     }
 }
 
+/* Side by side with the ego now (longitudinally within the collision
+ * margin) and laterally clear: half of the present clearance, the collision
+ * margin for this object (no maneuver can change the present; one that
+ * halves the clearance collides); else no cap (1e30). y0: the ego's y now,
+ * hy_e: its half width as the caller counts it. */
+static double side_by_side_margin(const cormp_pred_t *pr, double y0, double hx_e, double hy_e, double inflate_lon)
+{
+    double latc0 = fabs(pr->y[0] - y0) - pr->hy - hy_e;
+    if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < inflate_lon + pr->unc0_m) {
+        return 0.5 * latc0;
+    }
+    return 1e30;
+}
+
 /* Nearest lead at sample k: the nearest object ahead that is in the way
  * where the ego's path meets it (the path's y where the ego's front reaches
  * the object's rear), or any object in a lane change's target lane. Returns 1
@@ -257,7 +271,7 @@ static inline int lead_at(const cormp_scene_t *sc,
                           double s, double *gap, double *vl)
 {
     int c, found = 0;
-    const double hx_e = path->hx_e, hy_e = path->hy_e, u = path->u[k];
+    const double hx_e = path->hx_e, u = path->u[k];
     for (c = 0; c < nc; c++) {
         const cormp_pred_t *pr = &sc->pred[idx[c]];
         double dx = pr->x[k] - s;
@@ -288,11 +302,9 @@ static inline int lead_at(const cormp_scene_t *sc,
                  * clearance), or an object the collision rule lets the ego pass
                  * (a car stopped across the ego's path just short of it) would
                  * still be a lead at a negative gap and hold the ego at standstill. */
-                double hy_need = hy_e;
-                double latc0 = fabs(pr->y[0] - path->tab[0]) - pr->hy - path->hw_e;
-                if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < path->inflate_lon + pr->unc0_m) {
-                    hy_need = path->hw_e + cormp_min(path->inflate_lat, 0.5 * latc0);
-                }
+                double hy_need = path->hw_e + cormp_min(path->inflate_lat,
+                                                        side_by_side_margin(pr, path->tab[0], hx_e, path->hw_e,
+                                                                            path->inflate_lon));
                 double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_need;
                 int clear = off >= path->range; /* clear of anything the path can reach */
                 if (!clear) {
@@ -526,7 +538,6 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     path.D = cormp_max(1.0, v0 * t_lat_s);
     path.u = sc->u;
     path.hx_e = hx_e;
-    path.hy_e = 0.5 * w->ego.width_m + p->inflate_lat_m;
     path.hw_e = 0.5 * w->ego.width_m;
     path.inflate_lon = p->inflate_lon_m;
     path.inflate_lat = p->inflate_lat_m;
@@ -651,22 +662,16 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             D = tr->s[n - 1] + tr->v[n - 1] * (t_lat_s - T);
         }
         D = cormp_max(D, 1.0);
-        if (target_lane == sc->ego_lane && path.m0 * path.off0 < 0.0) {
-            /* Centring while still moving toward the centre line: a cubic from
-             * (0, off0, slope m0) to (D, 0, 0) does not overshoot when
-             * |m0| <= 3 |off0| / D, so shorten D to that (not below 40 %). */
-            D = cormp_max(cormp_min(D, 3.0 * fabs(path.off0) / fabs(path.m0)), 0.4 * D);
-        } else if (target_lane != sc->ego_lane) {
-            /* A lane change already under way (heading toward the target lane,
-             * lateral distance left dyt): the same bound, so that a change the
-             * vehicle executes faster than planned is continued from where it
-             * is instead of swinging past the target lane's centre. */
+        {
+            /* Already moving toward the target lane's centre (centring, or a
+             * lane change under way that the vehicle executes faster than
+             * planned), dy = that centre's offset from the ego: a cubic from
+             * (0, 0, slope m0) to (D, dy, 0) does not overshoot when
+             * |m0| <= 3 |dy| / D, so shorten D to that (not below 40 %). */
             double dyt = cormp_lane_y(lt, 0.0);
             if (path.m0 * dyt > 0.0) {
                 D = cormp_max(cormp_min(D, 3.0 * fabs(dyt) / fabs(path.m0)), 0.4 * D);
             }
-        } else {
-            /* keep-lane, not moving toward the centre line: D as planned */
         }
     }
     tr->lc_dist_m = D;
@@ -1023,7 +1028,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double unc_max = pr->unc0_m + p->growth_mps * T;
         double ulat_max = pr->unc0_m + cormp_min(p->growth_mps * T, p->growth_lat_max_m);
         double sep = seps[oi];
-        double latc0, lat_cap = 1e30;
+        double lat_cap;
         /* Clear by at least the collision margin all along: it can only
          * matter through mu_lat >= (sep - unc) / safe_lat; skip it when that
          * cannot go below the safety found so far. */
@@ -1063,10 +1068,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
          * traffic, wide vehicles in narrow lanes): no maneuver can change the
          * present, so the collision margin for this object is half of the
          * clearance it has now; a maneuver that halves it collides. */
-        latc0 = fabs(pr->y[0] - tr->y[0]) - pr->hy - hy_e;
-        if (latc0 > 0.0 && fabs(pr->x[0]) - pr->hx - hx_e < p->inflate_lon_m + pr->unc0_m) {
-            lat_cap = 0.5 * latc0;
-        }
+        lat_cap = side_by_side_margin(pr, tr->y[0], hx_e, hy_e, p->inflate_lon_m);
         if (pr->follower && n > 1) {
             /* A follower only matters through the safety resource (no
              * overlap, TTC or gap is taken against it): the minimum over its
