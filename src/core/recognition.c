@@ -203,6 +203,12 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
                              fabs(o->y_m) < pr->hy + 0.5 * w->ego.width_m);
 }
 
+/* A lane keep-right may choose: an unrestricted driving lane (l < 0: none). */
+static int keep_right_lane(const cormp_world_t *w, int l)
+{
+    return l >= 0 && w->lane[l].type == CORMP_LANE_DRIVING && !w->lane[l].restricted;
+}
+
 int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc)
 {
     int rel, i;
@@ -247,14 +253,14 @@ int cormp_apriori_lane(const cormp_params_t *p, const cormp_world_t *w, const co
         double top = 0.0;
         for (rel = -CORMP_MAX_LANES; rel <= CORMP_MAX_LANES; rel++) {
             int l = cormp_lane_of_rel(sc, rel);
-            if (l >= 0 && w->lane[l].type == CORMP_LANE_DRIVING && !w->lane[l].restricted && !sc->blocked[l]) {
+            if (keep_right_lane(w, l) && !sc->blocked[l]) {
                 top = cormp_max(top, sc->pace[l]);
             }
         }
         for (pass = 0; pass < 3 && best < 0; pass++) {
             for (rel = -CORMP_MAX_LANES; rel <= CORMP_MAX_LANES; rel++) {
                 int l = cormp_lane_of_rel(sc, rel);
-                if (l < 0 || w->lane[l].type != CORMP_LANE_DRIVING || w->lane[l].restricted) {
+                if (!keep_right_lane(w, l)) {
                     continue;
                 }
                 if (pass < 2 && sc->blocked[l]) {
@@ -327,13 +333,14 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
         predict(p, w, sc, o, n, pr);
         pr->src = (uint16_t)i;
         /* blocked lanes: a stopped road user ahead (not a pedestrian) */
-        if (pr->stopped && !is_vru(o->cls) && pr->lane >= 0 && o->x_m > hx_e) {
-            sc->blocked[pr->lane] = 1;
-        }
-        /* a lane's pace: a vehicle ahead that the ego catches up with */
-        if (!is_vru(o->cls) && pr->lane >= 0 && o->x_m > hx_e &&
-            o->x_m - hx_e <= p->crowd_ahead_m + cormp_max(0.0, v - o->vx_mps) * T) {
-            sc->pace[pr->lane] = cormp_min(sc->pace[pr->lane], cormp_max(0.0, o->vx_mps));
+        if (!is_vru(o->cls) && pr->lane >= 0 && o->x_m > hx_e) {
+            if (pr->stopped) {
+                sc->blocked[pr->lane] = 1;
+            }
+            /* a lane's pace: a vehicle ahead that the ego catches up with */
+            if (o->x_m - hx_e <= p->crowd_ahead_m + cormp_max(0.0, v - o->vx_mps) * T) {
+                sc->pace[pr->lane] = cormp_min(sc->pace[pr->lane], cormp_max(0.0, o->vx_mps));
+            }
         }
         /* lateral corridor at the object's mean x */
         xm = 0.5 * (pr->xmin + pr->xmax);
