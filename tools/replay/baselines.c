@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "driver.h"
 
@@ -82,9 +83,15 @@ static double lane_y(const cormp_lane_t *l, double x)
     return l->c[0] + x * (l->c[1] + x * (l->c[2] + x * l->c[3]));
 }
 
+/* atan(+-0) is +-0: a straight lane or path skips the call, same result. */
+static double atan_or_zero(double q)
+{
+    return q != 0.0 ? atan(q) : q;
+}
+
 static double lane_heading(const cormp_lane_t *l, double x)
 {
-    return atan(l->c[1] + x * (2.0 * l->c[2] + x * 3.0 * l->c[3]));
+    return atan_or_zero(l->c[1] + x * (2.0 * l->c[2] + x * 3.0 * l->c[3]));
 }
 
 /* Nearest vehicle ahead of and behind the ego in one lane (ego frame). */
@@ -129,22 +136,20 @@ static void neighbours(const cormp_world_t *w, const cormp_params_t *cp, const c
     }
 }
 
-/* MOBIL incentive of changing from lane 0 to lane rel; returns 0 and sets
+/* MOBIL incentive of changing from lane 0 (l0, its neighbours n0) to lane rel; returns 0 and sets
  * *incentive if the change is safe, -1 if it is not (or the lane is missing). */
 static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
-                           int rel, double *incentive, double *a_new)
+                           const cormp_lane_t *l0, const lane_nb_t *n0, int rel, double *incentive, double *a_new)
 {
-    const cormp_lane_t *l0 = lane_at(w, 0);
     const cormp_lane_t *lt = lane_at(w, rel);
-    if (l0 == NULL || lt == NULL) {
+    if (lt == NULL) {
         return -1;
     }
-    lane_nb_t n0, nt;
-    neighbours(w, cp, l0, &n0);
+    lane_nb_t nt;
     neighbours(w, cp, lt, &nt);
     double v = w->ego.speed_mps;
     double half = 0.5 * w->ego.length_m;
-    double a_c = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0.has_lead, n0.lead_v, n0.lead_rear_x - half);
+    double a_c = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0->has_lead, n0->lead_v, n0->lead_rear_x - half);
     double at_c = cormp_idm_accel(bp, v, lt->speed_limit_mps, nt.has_lead, nt.lead_v, nt.lead_rear_x - half);
     /* Physical room in the target lane. */
     if ((nt.has_lead && nt.lead_rear_x - half <= 0.0) || (nt.has_follow && -half - nt.follow_front_x <= 0.0)) {
@@ -161,11 +166,11 @@ static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params
         }
         d_n = at_n - a_n;
     }
-    if (n0.has_follow) {
-        double vo = n0.follow_v;
-        double a_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, 1, v, -half - n0.follow_front_x);
-        double at_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, n0.has_lead, n0.lead_v,
-                                      n0.lead_rear_x - n0.follow_front_x);
+    if (n0->has_follow) {
+        double vo = n0->follow_v;
+        double a_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, 1, v, -half - n0->follow_front_x);
+        double at_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, n0->has_lead, n0->lead_v,
+                                      n0->lead_rear_x - n0->follow_front_x);
         d_o = at_o - a_o;
     }
     *incentive = at_c - a_c + bp->mobil_p * (d_n + d_o);
@@ -207,7 +212,7 @@ static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *c
         }
         double inc = 0.0, a_new = 0.0;
         int rel = m == CORMP_M_CLL ? 1 : -1;
-        if (mobil_incentive(bp, cp, w, rel, &inc, &a_new) < 0) {
+        if (mobil_incentive(bp, cp, w, l0, &n0, rel, &inc, &a_new) < 0) {
             continue;
         }
         if (inc > best + TIE_EPS) {
@@ -223,6 +228,14 @@ static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *c
     d->accel_mps2 = clampd(a_cmd, cp->a_min_mps2, cp->a_max_mps2);
     double vmax = v > v0 ? v : v0;
     d->target_speed_mps = clampd(v + d->accel_mps2 * cp->horizon_s, 0.0, vmax);
+}
+
+/* Point of a cubic Bezier at u (the same expressions as bezier()'s). */
+static void bezier_xy(const double *px, const double *py, double u, double *x, double *y)
+{
+    double s = 1.0 - u;
+    *x = s * s * s * px[0] + 3.0 * s * s * u * px[1] + 3.0 * s * u * u * px[2] + u * u * u * px[3];
+    *y = s * s * s * py[0] + 3.0 * s * s * u * py[1] + 3.0 * s * u * u * py[2] + u * u * u * py[3];
 }
 
 /* Point, first and second derivative of a cubic Bezier at u. */
@@ -251,7 +264,7 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
     for (int k = 0; k <= PATH_SAMPLES; k++) {
         double u = (double)k / PATH_SAMPLES;
-        bezier(e->ctrl_x_m, e->ctrl_y_m, u, &x, &y, &dx, &dy, &ddx, &ddy);
+        bezier_xy(e->ctrl_x_m, e->ctrl_y_m, u, &x, &y);
         u_tab[k] = u;
         s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + hypot(x - px, y - py);
         px = x;
@@ -297,11 +310,11 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
             double sp2 = dx * dx + dy * dy;
             if (sp2 > 1e-12) {
                 kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
-                heading = atan2(dy, dx);
+                heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
             }
             xx = x + (s > path_len ? s - path_len : 0.0);
         }
-        double delta = atan(bp->wheelbase_m * kappa);
+        double delta = atan_or_zero(bp->wheelbase_m * kappa);
         double lane_h = lt != NULL ? lane_heading(lt, xx) : 0.0;
         double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
         t->j_a += a * a * w_int;
@@ -320,6 +333,18 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
         s += v * dt;
     }
     t->j_l = e->end_s_m > 0.0 ? e->end_s_m : s;
+}
+
+/* Two maneuvers whose path and speed profile are the same bits (KLS is often
+ * KLA's trajectory, STOP KLD's) have the same SM1 terms. */
+static int same_terms_input(const cormp_eval_t *a, const cormp_eval_t *b)
+{
+    return a->target_lane_rel == b->target_lane_rel &&
+           memcmp(a->ctrl_x_m, b->ctrl_x_m, sizeof a->ctrl_x_m) == 0 &&
+           memcmp(a->ctrl_y_m, b->ctrl_y_m, sizeof a->ctrl_y_m) == 0 &&
+           memcmp(&a->accel_mps2, &b->accel_mps2, sizeof a->accel_mps2) == 0 &&
+           memcmp(&a->target_speed_mps, &b->target_speed_mps, sizeof a->target_speed_mps) == 0 &&
+           memcmp(&a->end_s_m, &b->end_s_m, sizeof a->end_s_m) == 0;
 }
 
 /* The order in which ties are broken: no lateral move first. */
@@ -353,14 +378,23 @@ void cormp_baselines_run(const cormp_baseline_params_t *bp, const cormp_params_t
     int best_sm1 = -1, best_u = -1;
     double best_cost = 0.0, best_util = 0.0;
     double v = w->ego.speed_mps;
+    traj_terms_t terms[CORMP_N_MANEUVERS];
     for (int k = 0; k < CORMP_N_MANEUVERS; k++) {
         int m = tie_order[k];
         const cormp_eval_t *e = &out->eval[m];
         if (!e->feasible) {
             continue;
         }
-        traj_terms_t t;
-        traj_terms(bp, cp, w, e, &t);
+        int q = 0;
+        while (q < k && !(out->eval[tie_order[q]].feasible && same_terms_input(&out->eval[tie_order[q]], e))) {
+            q++;
+        }
+        if (q < k) {
+            terms[k] = terms[q];
+        } else {
+            traj_terms(bp, cp, w, e, &terms[k]);
+        }
+        const traj_terms_t t = terms[k];
         double cost = bp->sm1_w_a * t.j_a + bp->sm1_w_sa * t.j_sa + bp->sm1_w_sr * t.j_sr + bp->sm1_w_l * t.j_l +
                       bp->sm1_w_v * t.j_v + bp->sm1_w_o * t.j_o;
         if (best_sm1 < 0 || cost < best_cost - TIE_EPS) {
