@@ -230,25 +230,40 @@ static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *c
     d->target_speed_mps = clampd(v + d->accel_mps2 * cp->horizon_s, 0.0, vmax);
 }
 
-/* Point of a cubic Bezier at u (the same expressions as bezier()'s). */
-static void bezier_xy(const double *px, const double *py, double u, double *x, double *y)
+/* A cubic Bezier in power form, p(u) = c0 + u (c1 + u (c2 + u c3)), set
+ * once per trajectory: a point with its first and second derivative is then
+ * 3 + 2 + 1 multiply-adds per axis instead of the Bernstein sums. */
+typedef struct {
+    double cx[4], cy[4];
+} cubic_t;
+
+static void cubic_of(const double *px, const double *py, cubic_t *c)
 {
-    double s = 1.0 - u;
-    *x = s * s * s * px[0] + 3.0 * s * s * u * px[1] + 3.0 * s * u * u * px[2] + u * u * u * px[3];
-    *y = s * s * s * py[0] + 3.0 * s * s * u * py[1] + 3.0 * s * u * u * py[2] + u * u * u * py[3];
+    c->cx[0] = px[0];
+    c->cx[1] = 3.0 * (px[1] - px[0]);
+    c->cx[2] = 3.0 * (px[2] - 2.0 * px[1] + px[0]);
+    c->cx[3] = px[3] - 3.0 * px[2] + 3.0 * px[1] - px[0];
+    c->cy[0] = py[0];
+    c->cy[1] = 3.0 * (py[1] - py[0]);
+    c->cy[2] = 3.0 * (py[2] - 2.0 * py[1] + py[0]);
+    c->cy[3] = py[3] - 3.0 * py[2] + 3.0 * py[1] - py[0];
 }
 
-/* Point, first and second derivative of a cubic Bezier at u. */
-static void bezier(const double *px, const double *py, double u, double *x, double *y, double *dx, double *dy,
-                   double *ddx, double *ddy)
+static double poly3(const double *c, double u)
 {
-    double s = 1.0 - u;
-    *x = s * s * s * px[0] + 3.0 * s * s * u * px[1] + 3.0 * s * u * u * px[2] + u * u * u * px[3];
-    *y = s * s * s * py[0] + 3.0 * s * s * u * py[1] + 3.0 * s * u * u * py[2] + u * u * u * py[3];
-    *dx = 3.0 * (s * s * (px[1] - px[0]) + 2.0 * s * u * (px[2] - px[1]) + u * u * (px[3] - px[2]));
-    *dy = 3.0 * (s * s * (py[1] - py[0]) + 2.0 * s * u * (py[2] - py[1]) + u * u * (py[3] - py[2]));
-    *ddx = 6.0 * (s * (px[2] - 2.0 * px[1] + px[0]) + u * (px[3] - 2.0 * px[2] + px[1]));
-    *ddy = 6.0 * (s * (py[2] - 2.0 * py[1] + py[0]) + u * (py[3] - 2.0 * py[2] + py[1]));
+    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+}
+
+/* Point, first and second derivative at u. */
+static void cubic_eval(const cubic_t *c, double u, double *x, double *y, double *dx, double *dy, double *ddx,
+                       double *ddy)
+{
+    *x = poly3(c->cx, u);
+    *y = poly3(c->cy, u);
+    *dx = c->cx[1] + u * (2.0 * c->cx[2] + u * 3.0 * c->cx[3]);
+    *dy = c->cy[1] + u * (2.0 * c->cy[2] + u * 3.0 * c->cy[3]);
+    *ddx = 2.0 * c->cx[2] + u * 6.0 * c->cx[3];
+    *ddy = 2.0 * c->cy[2] + u * 6.0 * c->cy[3];
 }
 
 typedef struct {
@@ -262,11 +277,15 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
 {
     double u_tab[PATH_SAMPLES + 1] = {0}, s_tab[PATH_SAMPLES + 1] = {0};
     double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
+    cubic_t cb;
+    cubic_of(e->ctrl_x_m, e->ctrl_y_m, &cb);
     for (int k = 0; k <= PATH_SAMPLES; k++) {
         double u = (double)k / PATH_SAMPLES;
-        bezier_xy(e->ctrl_x_m, e->ctrl_y_m, u, &x, &y);
+        x = poly3(cb.cx, u);
+        y = poly3(cb.cy, u);
         u_tab[k] = u;
-        s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + hypot(x - px, y - py);
+        /* metres: no overflow for hypot() to guard against */
+        s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
         px = x;
         py = y;
     }
@@ -306,7 +325,7 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
                 double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
                 u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
             }
-            bezier(e->ctrl_x_m, e->ctrl_y_m, u, &x, &y, &dx, &dy, &ddx, &ddy);
+            cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
             double sp2 = dx * dx + dy * dy;
             if (sp2 > 1e-12) {
                 kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
