@@ -40,6 +40,10 @@ static cormp_ctx_t ctx;
 static cormp_world_t world;
 static cormp_output_t out;
 static double samples[MAX_CYCLES];
+static double cpu_samples[MAX_CYCLES];
+static double worst_cpu_us; /* CPU time of the slowest cycle by the wall clock */
+static int n_over;          /* cycles over OVER_US by the wall clock */
+#define OVER_US 200.0       /* the max goal per cycle */
 
 static uint32_t rng_state;
 static uint64_t out_hash; /* FNV-1a over every output field of the run */
@@ -229,6 +233,16 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* This thread's CPU time: it does not advance while the thread is not
+ * running (preempted by another task, or the virtual CPU taken by the host
+ * where the kernel accounts steal time), which the wall clock counts. */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int run(int n_obj, int cycles, int warmup)
 {
     cormp_params_t p;
@@ -243,18 +257,21 @@ static int run(int n_obj, int cycles, int warmup)
     out_hash = 14695981039346656037u;
     make_scene(n_obj);
     for (i = -warmup; i < cycles; i++) {
-        double t0, t1;
+        double t0, t1, c0, c1;
         cormp_status_t st;
         t_us += 100000;
+        c0 = cpu_s();
         t0 = now_s();
         st = cormp_step(&ctx, &world, t_us, &out);
         t1 = now_s();
+        c1 = cpu_s();
         if (st != CORMP_OK) {
             fprintf(stderr, "cormp-bench: step failed: %s\n", cormp_status_str(st));
             return 1;
         }
         if (i >= 0) {
             samples[i] = (t1 - t0) * 1e6;
+            cpu_samples[i] = (c1 - c0) * 1e6;
             hash_output(&out);
             n_inter += out.n_interacting;
             fb += out.fallback != CORMP_FB_NONE;
@@ -271,7 +288,18 @@ static int run(int n_obj, int cycles, int warmup)
         }
         advance(0.1);
     }
+    {
+        /* the slowest cycle by the wall clock, and what it cost in CPU time */
+        int worst = 0, over = 0;
+        for (i = 0; i < cycles; i++) {
+            worst = samples[i] > samples[worst] ? i : worst;
+            over += samples[i] > OVER_US;
+        }
+        worst_cpu_us = cpu_samples[worst];
+        n_over = over;
+    }
     qsort(samples, (size_t)cycles, sizeof samples[0], cmp_double);
+    qsort(cpu_samples, (size_t)cycles, sizeof cpu_samples[0], cmp_double);
     k = (int)((double)cycles * 0.99);
     if (k >= cycles) {
         k = cycles - 1;
@@ -280,6 +308,9 @@ static int run(int n_obj, int cycles, int warmup)
            "  fallbacks %d  checksum %016llx\n",
            drive_scene ? "drive" : "treadmill", n_obj, cycles, (double)n_inter / (double)cycles, samples[cycles / 2], samples[k], samples[cycles - 1], fb,
            (unsigned long long)out_hash);
+    printf("          thread CPU time: median %7.2f us  p99 %7.2f us  max %7.2f us; the slowest cycle (wall) took %.2f us"
+           " of CPU; %d cycle(s) over %.0f us wall\n",
+           cpu_samples[cycles / 2], cpu_samples[k], cpu_samples[cycles - 1], worst_cpu_us, n_over, OVER_US);
     return 0;
 }
 

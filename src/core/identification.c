@@ -149,7 +149,7 @@ static void path_table(path_t *pa, double s_max)
         if (lt == l0) {
             for (j = 0; j <= PATH_TAB; j++) {
                 double sj = (double)j * sm / (double)PATH_TAB;
-                double u = cormp_clamp(sj / D, 0.0, 1.0);
+                double u = sj >= D ? 1.0 : cormp_clamp(sj / D, 0.0, 1.0); /* D >= 1: no division past it */
                 double b = beta(u);
                 double y0 = cormp_lane_y(l0, sj);
                 ys[j] = y0 + (1.0 - b) * off0 + b * 0.0 + m0 * D * u * (1.0 - u) * (1.0 - u);
@@ -157,7 +157,7 @@ static void path_table(path_t *pa, double s_max)
         } else {
             for (j = 0; j <= PATH_TAB; j++) {
                 double sj = (double)j * sm / (double)PATH_TAB;
-                double u = cormp_clamp(sj / D, 0.0, 1.0);
+                double u = sj >= D ? 1.0 : cormp_clamp(sj / D, 0.0, 1.0); /* D >= 1: no division past it */
                 double b = beta(u);
                 double y0 = cormp_lane_y(l0, sj);
                 double dl = cormp_lane_y(lt, sj) - y0;
