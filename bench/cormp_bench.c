@@ -1,7 +1,7 @@
 /*
  * cormp-bench: time cormp_step on generated scenes of 8, 32 and 64 objects.
  *
- *   cormp-bench [--cycles N] [--objects K] [--cpu C] [--warmup W] [--scene treadmill|drive]
+ *   cormp-bench [--cycles N] [--objects K] [--cpu C] [--rt PRIO] [--warmup W] [--scene treadmill|drive]
  *
  * Each scene is a three-lane road (limit 25 m/s) with K objects drawn by a
  * fixed-seed generator: cars, trucks and motorbikes in the three lanes and in
@@ -26,6 +26,7 @@
 #include <errno.h>
 #include <math.h>
 #include <sched.h>
+#include <sys/mman.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -318,6 +319,8 @@ static void usage(void)
 {
     puts("usage: cormp-bench [--cycles N (default 5000)] [--objects K (default: 8, 32 and 64)]\n"
          "                   [--warmup W (default 100)] [--cpu C (pin to one core)]\n"
+         "                   [--rt PRIO (SCHED_FIFO 1..99 and mlockall, as cormpd's rt_priority\n"
+         "                    and lock_memory; needs CAP_SYS_NICE and CAP_IPC_LOCK)]\n"
          "                   [--scene treadmill|drive (default: both)]\n"
          "Times cormp_step on generated scenes; prints median, p99 and max per cycle in microseconds\n"
          "and a checksum of all outputs over the measured cycles (equal outputs, equal checksum).\n"
@@ -340,7 +343,7 @@ static int int_arg(const char *name, const char *text, long lo, long hi)
 
 int main(int argc, char **argv)
 {
-    int cycles = 5000, warmup = 100, objects = 0, i, cpu = -1, scene = -1, sc;
+    int cycles = 5000, warmup = 100, objects = 0, i, cpu = -1, scene = -1, sc, rt = 0;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--cycles") == 0 && i + 1 < argc) {
             cycles = int_arg("--cycles", argv[++i], 1, MAX_CYCLES);
@@ -360,6 +363,11 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--cpu") == 0 && i + 1 < argc) {
             cpu = int_arg("--cpu", argv[++i], 0, 4095);
             if (cpu < 0) {
+                return 2;
+            }
+        } else if (strcmp(argv[i], "--rt") == 0 && i + 1 < argc) {
+            rt = int_arg("--rt", argv[++i], 1, 99);
+            if (rt < 0) {
                 return 2;
             }
         } else if (strcmp(argv[i], "--scene") == 0 && i + 1 < argc) {
@@ -387,6 +395,19 @@ int main(int argc, char **argv)
         CPU_SET((size_t)cpu, &set);
         if (sched_setaffinity(0, sizeof set, &set) != 0) {
             perror("cormp-bench: sched_setaffinity");
+            return 1;
+        }
+    }
+    if (rt > 0) {
+        struct sched_param sp;
+        memset(&sp, 0, sizeof sp);
+        sp.sched_priority = rt;
+        if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+            perror("cormp-bench: --rt: mlockall");
+            return 1;
+        }
+        if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+            perror("cormp-bench: --rt: SCHED_FIFO");
             return 1;
         }
     }
