@@ -141,6 +141,16 @@ typedef struct {
                                     replayed open loop, gets instead of a change held for ever. 1.5: a
                                     change that is not under way half a duration after it should have
                                     ended is not being driven. */
+    double lc_abortable;         /* -, 0 or 1, default 1: 1 when the platform can return to the origin lane
+                                    during a change (an infeasible change is then aborted); 0 when it
+                                    completes every change it has begun (SUMO's lane changes). With 0 no
+                                    abort is planned: a committed change is held to its end, also when it
+                                    becomes infeasible (the decision stays the change, with its own
+                                    profile), and a change is only started with every vehicle in the
+                                    target lane that is not wholly ahead of the ego at least its RSS
+                                    distance behind the ego's rear (rule CUT_IN): a new follower may brake
+                                    to let the ego in rather than pass it, and then no abort gets the ego
+                                    out of its way. */
     double amber_decel_mps2;     /* m/s^2, default 3.0: on amber, crossing the line is rejected (AMBER_LIGHT)
                                     when stopping before it needs at most this (v^2 / 2d). */
     double speed_tol_mps;        /* m/s, default 0: allowed overshoot of the speed limit (rule SPEED_LIMIT). */

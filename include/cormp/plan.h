@@ -39,7 +39,11 @@ typedef enum {
     CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s (the same exception) */
     CORMP_REJ_NUMERIC = 15,    /* V, a mu, the trajectory or a control point is not finite (a second
                                   line of defence behind validation: a NaN is never chosen) */
-    CORMP_REJ_COUNT = 16
+    CORMP_REJ_CUT_IN = 16,     /* a lane change the platform cannot abort (params.lc_abortable 0) would
+                                  start with a vehicle in the target lane that is not wholly ahead of the
+                                  ego less than its RSS distance behind the ego's rear; checked after
+                                  TTC (numbered last to keep the other values) */
+    CORMP_REJ_COUNT = 17
 } cormp_reject_t;
 
 /* Resource state from its mu (thresholds in params). */

@@ -13,7 +13,10 @@
  *     its centre. If it becomes infeasible before the ego crosses, the planner
  *     aborts to the origin lane (the best feasible keep-lane maneuver, lat_mode
  *     ABORTING) and, when nothing is feasible, falls back. The dwell timer
- *     (lc_dwell_s) starts when a change completes or aborts;
+ *     (lc_dwell_s) starts when a change completes or aborts. When the platform
+ *     cannot abort a change it has begun (lc_abortable 0), no abort is
+ *     planned: the change stays the decision, infeasible or not, with its own
+ *     profile (which follows the target lane's traffic);
  *   - a commitment (change or abort) expires, back to KEEP with the dwell
  *     started, when the ego makes no lateral progress toward the lane it is
  *     driven to for lc_timeout_factor * lc_duration_s (step.c);
@@ -115,8 +118,8 @@ void cormp_decide(cormp_ctx_t *ctx, const cormp_world_t *w, int64_t now_us, corm
                 mc = w->lane[i].rel_index == 1 ? CORMP_M_CLL : (w->lane[i].rel_index == -1 ? CORMP_M_CLR : -1);
             }
         }
-        if (mc >= 0 && out->eval[mc].feasible) {
-            chosen = mc; /* held */
+        if (mc >= 0 && (out->eval[mc].feasible || p->lc_abortable == 0.0)) {
+            chosen = mc; /* held (when the platform cannot abort, also infeasible: it completes the change) */
         } else {
             chosen = best_of(out, p->tie_eps, KEEP_M);
             if (chosen >= 0) {

@@ -1229,6 +1229,36 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     return CORMP_REJ_NONE;
 }
 
+/* Rule CUT_IN, for a lane change the platform cannot abort (lc_abortable
+ * 0), before it starts: every vehicle in the target lane that is not wholly
+ * ahead of the ego must be at least its RSS distance (as the rear car, at
+ * its speed, against the ego's) behind the ego's rear. The prediction lets a
+ * faster car alongside or just behind pass before the ego moves over; a
+ * driver who sees the ego signal may brake to let it in instead, and an
+ * abort that the platform does not execute is no way out of its path.
+ * Pedestrians and static objects do not close in from behind. */
+static int rule_cut_in(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc,
+                       const cormp_traj_t *tr)
+{
+    int i;
+    double hx_e = 0.5 * w->ego.length_m;
+    double front = cormp_rss_front(p, w->ego.speed_mps);
+    for (i = 0; i < (int)sc->n_pred; i++) {
+        const cormp_pred_t *pr = &sc->pred[i];
+        double gap, d;
+        if (pr->lane != tr->target_lane || pr->cls == CORMP_CLASS_PEDESTRIAN || pr->cls == CORMP_CLASS_STATIC ||
+            pr->x[0] - pr->hx >= hx_e) {
+            continue; /* another lane, not a vehicle, or wholly ahead */
+        }
+        gap = -hx_e - (pr->x[0] + pr->hx); /* the ego's rear to its front */
+        d = cormp_max(0.0, pr->rss_rear_m - front);
+        if (gap < d) {
+            return CORMP_REJ_CUT_IN;
+        }
+    }
+    return CORMP_REJ_NONE;
+}
+
 static int target_of(const cormp_scene_t *sc, const cormp_world_t *w, int m)
 {
     if (m == CORMP_M_CLL) {
@@ -1335,6 +1365,9 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
     }
     if (rej == CORMP_REJ_NONE) {
         rej = rule_objects(p, w, sc, m, tr, ev);
+    }
+    if (rej == CORMP_REJ_NONE && is_lateral(m) && p->lc_abortable == 0.0 && (lat == NULL || lat->committed != m)) {
+        rej = rule_cut_in(p, w, sc, tr);
     }
     ev->reject = (uint8_t)rej;
     ev->feasible = (uint8_t)(rej == CORMP_REJ_NONE);

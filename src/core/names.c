@@ -75,7 +75,7 @@ const char *cormp_reject_str(int r)
     static const char *const t[] = {"none",      "input",       "no_lane",   "lane_type", "restricted",
                                     "solid_line", "dwell",      "committed", "speed_limit", "dynamics",
                                     "red_light", "amber_light", "crosswalk", "collision", "ttc",
-                                    "numeric"};
+                                    "numeric", "cut_in"};
     return pick(t, CORMP_REJ_COUNT, r);
 }
 

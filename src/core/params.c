@@ -52,6 +52,7 @@ void cormp_params_default(cormp_params_t *p)
     p->lc_duration_s = 6.0;
     p->lc_dwell_s = 2.0;
     p->lc_timeout_factor = 1.5;
+    p->lc_abortable = 1.0;
     p->growth_lat_max_m = 0.1;
     p->amber_decel_mps2 = 3.0;
     p->speed_tol_mps = 0.0;
@@ -111,6 +112,7 @@ static const range_t ranges[] = {
     F(lc_duration_s, 3.0, 6.0, 0),
     F(lc_dwell_s, 0.0, 60.0, 0),
     F(lc_timeout_factor, 1.0, 10.0, 0),
+    F(lc_abortable, 0.0, 1.0, 0),
     F(growth_lat_max_m, 0.0, 5.0, 0),
     F(amber_decel_mps2, 0.0, 15.0, 0),
     F(speed_tol_mps, 0.0, 5.0, 0),
@@ -175,6 +177,9 @@ cormp_status_t cormp_params_validate(const cormp_params_t *p, const char **bad_f
     if (p->decel_mps2 > -p->a_min_mps2 || p->stop_decel_mps2 > -p->a_min_mps2) {
         return bad(bad_field, p->decel_mps2 > -p->a_min_mps2 ? "decel_mps2" : "stop_decel_mps2",
                    CORMP_ERR_CONFIG);
+    }
+    if (p->lc_abortable != 0.0 && p->lc_abortable != 1.0) {
+        return bad(bad_field, "lc_abortable", CORMP_ERR_CONFIG); /* a yes or no */
     }
     if (p->a_min_mps2 >= 0.0) {
         return bad(bad_field, "a_min_mps2", CORMP_ERR_CONFIG);

@@ -126,6 +126,7 @@ static const cfg_key_t k_keys[] = {
     PD(lc_duration_s, "lane change duration, s [3, 6]"),
     PD(lc_dwell_s, "min time between lateral decisions, s"),
     PD(lc_timeout_factor, "a lane change the ego does not follow expires after this * lc_duration_s"),
+    PD(lc_abortable, "1: the vehicle can abort a lane change it has begun; 0: it completes every change"),
     PD(amber_decel_mps2, "on amber, stop if it needs at most this, m/s^2"),
     PD(speed_tol_mps, "allowed overshoot of the speed limit, m/s"),
     PD(mass_kg, "vehicle mass for the energy resource, kg"),

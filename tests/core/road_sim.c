@@ -12,6 +12,7 @@ void sim_init(sim_t *s, int n_lanes, double limit_mps)
         s->limit_mps[i] = limit_mps;
         s->mark_between[i] = CORMP_MARK_DASHED;
         s->lane_type[i] = CORMP_LANE_DRIVING;
+        s->lane_end_X[i] = 1e6;
     }
     s->road_end_X = 1e6;
     s->length = 4.6;
@@ -50,7 +51,7 @@ void sim_to_world(const sim_t *s, cormp_world_t *w)
         l->rel_index = (int8_t)(i - e);
         l->c[0] = (double)i * SIM_LANE_W - s->Y;
         l->x_start_m = -200.0;
-        l->x_end_m = s->road_end_X - s->X;
+        l->x_end_m = (s->lane_end_X[i] < s->road_end_X ? s->lane_end_X[i] : s->road_end_X) - s->X;
         if (l->x_end_m > 1000.0) {
             l->x_end_m = 1000.0;
         }

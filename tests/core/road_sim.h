@@ -35,6 +35,7 @@ typedef struct {
     uint8_t lane_type[SIM_MAX_LANES];
     uint8_t restricted[SIM_MAX_LANES];
     double road_end_X;                  /* lanes end here (large: no end) */
+    double lane_end_X[SIM_MAX_LANES];   /* and lane i here, if earlier (large: no end) */
     /* ego */
     double X, Y, v, a, length, width;
     double heading;                     /* relative to the road, from the path followed */

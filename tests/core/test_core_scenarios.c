@@ -256,6 +256,103 @@ static void lane_change_aborted_when_a_fast_car_comes_up_then_retried(void **sta
     assert_true(min_clear > 0.5);
 }
 
+/* A platform that completes every lane change it has begun (SUMO's lane
+ * changes; lc_abortable 0). */
+static void start_no_abort(void)
+{
+    cormp_params_t p;
+    cormp_params_default(&p);
+    p.lc_abortable = 0.0;
+    assert_int_equal(cormp_init(&ctx, &p), CORMP_OK);
+}
+
+/* The situation of the abort above on a platform that cannot abort: the
+ * change that becomes infeasible is not aborted (an abort that is not
+ * executed is no plan to check the other maneuvers against); the change
+ * stays the decision until the ego is over the line. */
+static void lane_change_the_platform_cannot_abort_is_held_not_aborted(void **state)
+{
+    int i, injected = 0, infeasible_held = 0, crossed = 0;
+    (void)state;
+    start_no_abort();
+    sim_init(&sim, 2, 20.0);
+    sim.v = 15.0;
+    add_obj(1, CORMP_CLASS_STATIC, 160.0, 0.0, 0.0, 0.0);
+    for (i = 0; i < 300 && !crossed; i++) {
+        int m = cycle();
+        assert_int_not_equal(out.lat_mode, CORMP_LAT_ABORTING);
+        if (!injected && out.lat_mode == CORMP_LAT_CHANGING && sim.Y > 0.3) {
+            add_obj(2, CORMP_CLASS_CAR, sim.X - 35.0, SIM_LANE_W, 30.0, 0.0);
+            injected = 1;
+        } else if (injected) {
+            assert_int_equal(m, CORMP_M_CLL);
+            assert_int_equal(out.fallback, CORMP_FB_NONE);
+            infeasible_held |= !out.eval[CORMP_M_CLL].feasible;
+            crossed = sim.Y > 0.5 * SIM_LANE_W;
+        } else {
+            /* before the change and the injection: nothing to check */
+        }
+    }
+    assert_true(injected);
+    assert_true(infeasible_held); /* the fast car made it infeasible: the abort case */
+    assert_true(crossed);
+}
+
+/* Two lanes, the ego in the left one, which ends 25 m ahead (a turning lane
+ * the route does not take), its route needs the right one, and a car in the right lane just behind the ego, 8 m/s faster
+ * (SUMO grid, seeds 13 and 32: the car braked to let the ego in, the abort
+ * was not executed, the ego ran into its side). Predicted at constant speed
+ * the car passes before the ego moves over, and a platform that can abort
+ * starts the change at once. One that cannot does not start it while the
+ * car is within its RSS distance behind the ego's rear or beside it, and
+ * starts it once the car is ahead. */
+static void setup_cut_in(void)
+{
+    sim_init(&sim, 2, 14.0);
+    sim.v = 5.0;
+    sim.Y = SIM_LANE_W;
+    sim.lane_end_X[1] = 25.0;
+    add_obj(1, CORMP_CLASS_CAR, -4.4, 0.0, 13.0, 0.0);
+    g_exit_X = 25.0;
+}
+
+static void lane_change_that_cannot_be_aborted_waits_for_the_car_beside_to_pass(void **state)
+{
+    int i, started_abortable = -1, rejected_cut_in = 0, started = 0;
+    double clear = 1e9;
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    setup_cut_in();
+    for (i = 0; i < 10 && started_abortable < 0; i++) {
+        if (cycle() == CORMP_M_CLR) {
+            started_abortable = i;
+        }
+    }
+    assert_true(started_abortable >= 0);
+    assert_true(sim.obj[0].X - 0.5 * sim.obj[0].length < sim.X + 0.5 * sim.length); /* the car not yet ahead */
+
+    start_no_abort();
+    setup_cut_in();
+    for (i = 0; i < 100 && !started; i++) {
+        int m = cycle();
+        rejected_cut_in |= out.eval[CORMP_M_CLR].reject == CORMP_REJ_CUT_IN;
+        if (m == CORMP_M_CLR) {
+            started = 1;
+            /* the car was wholly ahead of the ego when the change started */
+            assert_true(sim.obj[0].X - 0.5 * sim.obj[0].length >= sim.X + 0.5 * sim.length - 1.5);
+        }
+    }
+    for (; i < 200; i++) {
+        (void)cycle();
+        clear = fmin(clear, sim_min_clearance(&sim));
+    }
+    g_exit_X = -1.0;
+    assert_true(rejected_cut_in);
+    assert_true(started);
+    assert_true(sim.Y < 0.5 * SIM_LANE_W); /* in the route's lane */
+    assert_true(clear > 0.5);
+}
+
 static double bezier_max(const double c[4])
 {
     int j;
@@ -490,6 +587,8 @@ int main(void)
         cmocka_unit_test(pedestrian_on_crosswalk_ego_stops_before_it_and_goes_once_clear),
         cmocka_unit_test(lane_change_aborted_when_a_fast_car_comes_up_then_retried),
         cmocka_unit_test(lane_change_executed_faster_than_planned_is_continued_not_aborted),
+        cmocka_unit_test(lane_change_the_platform_cannot_abort_is_held_not_aborted),
+        cmocka_unit_test(lane_change_that_cannot_be_aborted_waits_for_the_car_beside_to_pass),
         cmocka_unit_test(exit_three_lanes_over_is_reached_lane_by_lane),
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),

@@ -196,6 +196,12 @@ static void bad_parameters_are_refused_with_the_field_name(void **state)
     p = P;
     p.state_desired = 0.9;
     assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    p = P;
+    p.lc_abortable = 0.5; /* a yes or no */
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_ERR_CONFIG);
+    assert_string_equal(bad, "lc_abortable");
+    p.lc_abortable = 0.0;
+    assert_int_equal(cormp_params_validate(&p, &bad), CORMP_OK);
     assert_int_equal(cormp_params_validate(NULL, &bad), CORMP_ERR_NULL);
     /* init with bad params: defaults kept, error returned */
     p = P;
@@ -1131,6 +1137,7 @@ static void a_maneuver_with_a_non_finite_number_is_rejected_numeric(void **state
         assert_true(isfinite(out.eval[m].value));
     }
     assert_string_equal(cormp_reject_str(CORMP_REJ_NUMERIC), "numeric");
+    assert_string_equal(cormp_reject_str(CORMP_REJ_CUT_IN), "cut_in");
 }
 
 static void counts_over_capacity_rejected_capacity_with_fallback(void **state)
