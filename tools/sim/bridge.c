@@ -34,7 +34,7 @@ static const bridge_param_t k_params[] = {
     BRIDGE_PARAM(decel_mps2),       BRIDGE_PARAM(stop_decel_mps2),  BRIDGE_PARAM(lc_duration_s),
     BRIDGE_PARAM(lc_dwell_s),       BRIDGE_PARAM(amber_decel_mps2), BRIDGE_PARAM(speed_tol_mps),
     BRIDGE_PARAM(hysteresis),       BRIDGE_PARAM(rss_response_s),   BRIDGE_PARAM(safe_lat_m),
-    BRIDGE_PARAM(lc_timeout_factor), BRIDGE_PARAM(growth_lat_max_m),
+    BRIDGE_PARAM(lc_timeout_factor), BRIDGE_PARAM(growth_lat_max_m), BRIDGE_PARAM(lc_abortable),
 };
 #define N_BRIDGE_PARAMS (sizeof k_params / sizeof k_params[0])
 

@@ -213,6 +213,12 @@ class Planner:
         self.enc = Encoder(self.types)
         self.rejects = []
 
+    def set_param(self, name: str, value: float) -> None:
+        """One parameter until the next reset (the ones given at construction are kept across resets)."""
+        st = self.lib.cormp_bridge_set_param(name.encode(), float(value))
+        if st != 0:
+            raise RuntimeError(f"parameter {name}={value} refused: {st}")
+
     def feed(self, p: Perception, now_us: int) -> list[tuple[int, bytes]]:
         """Encode p and hand every channel to the adapter; returns the (channel, bytes) sent."""
         msgs = self.enc.encode(p)

@@ -513,6 +513,9 @@ def run(kind: str, seed: int, driver: str, planner: cb.Planner | None = None, wo
             if planner is None:
                 raise ValueError("cormp driver needs a planner")
             planner.reset()
+            # SUMO completes every lane change it has begun (there is no abort of a change under way):
+            # the core is told so, and plans no abort it would not execute.
+            planner.set_param("lc_abortable", 0.0)
             traci.vehicle.setSpeedMode(ego, SPEED_MODE_CORMP)
             traci.vehicle.setLaneChangeMode(ego, LC_MODE_CORMP)
         scene = SumoScene(traci, net, ego)
