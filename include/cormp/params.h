@@ -150,7 +150,11 @@ typedef struct {
                                     target lane that is not wholly ahead of the ego at least its RSS
                                     distance behind the ego's rear (rule CUT_IN): a new follower may brake
                                     to let the ego in rather than pass it, and then no abort gets the ego
-                                    out of its way. */
+                                    out of its way; and into a lane that ends (other than the a-priori
+                                    one) only when it goes on past the change's own end, the dwell and
+                                    a change back out (rule NO_LANE): else a change started at the
+                                    margin of that rule fails it a cycle later and is held into a lane
+                                    the ego cannot leave before its end. */
     double amber_decel_mps2;     /* m/s^2, default 3.0: on amber, crossing the line is rejected (AMBER_LIGHT)
                                     when stopping before it needs at most this (v^2 / 2d). */
     double speed_tol_mps;        /* m/s, default 0: allowed overshoot of the speed limit (rule SPEED_LIMIT). */

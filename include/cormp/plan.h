@@ -22,7 +22,9 @@ typedef enum {
     CORMP_REJ_INPUT = 1,       /* the world snapshot was invalid: nothing is planned on it */
     CORMP_REJ_NO_LANE = 2,     /* the target lane does not exist (or ends within the maneuver; for a
                                   change into a lane other than the a-priori one, within the maneuver
-                                  plus one more lane change distance: no way out of it before its end) */
+                                  plus one more lane change distance: no way out of it before its end;
+                                  for such a change that cannot be aborted, lc_abortable 0, within the
+                                  change's own distance, the dwell and one more change) */
     CORMP_REJ_LANE_TYPE = 3,   /* target lane is a shoulder or emergency lane */
     CORMP_REJ_RESTRICTED = 4,  /* target lane is restricted (bus, HOV, closed) */
     CORMP_REJ_SOLID_LINE = 5,  /* a solid or double line (or road edge) would be crossed */

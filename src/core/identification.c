@@ -722,10 +722,21 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
 
 /* ---- feasibility rules ---- */
 
-static int rule_lane(const cormp_world_t *w, const cormp_scene_t *sc, int m, int target, const cormp_traj_t *tr)
+static int rule_lane(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, int m, int target,
+                     const cormp_traj_t *tr, int no_abort_start)
 {
     int n = (int)sc->n_samples;
     double front_end = tr->s[n - 1] + 0.5 * w->ego.length_m;
+    double out_of_it = tr->lc_dist_m; /* what changing out of the target lane again takes */
+    if (no_abort_start) {
+        /* A change that will not be aborted ends in the target lane whatever
+         * happens: its end point, not the horizon's, and the dwell after it
+         * before the change out can start (else a change started at the
+         * margin fails this rule a cycle later, and is held into a lane that
+         * ends before the ego can leave it). */
+        front_end = cormp_max(tr->s[n - 1], tr->lc_dist_m) + 0.5 * w->ego.length_m;
+        out_of_it = tr->lc_dist_m + w->ego.speed_mps * p->lc_dwell_s;
+    }
     if (target < 0) {
         return CORMP_REJ_NO_LANE;
     }
@@ -733,7 +744,7 @@ static int rule_lane(const cormp_world_t *w, const cormp_scene_t *sc, int m, int
         return CORMP_REJ_NO_LANE; /* the lane ends within the maneuver */
     }
     if (is_lateral(m) && target != sc->ap_lane && cormp_lane_really_ends(w, target) &&
-        front_end + tr->lc_dist_m > w->lane[target].x_end_m + 1e-6) {
+        front_end + out_of_it > w->lane[target].x_end_m + 1e-6) {
         /* a lane that ends (a merge, a turning lane the route does not take)
          * before the ego, once in it, could change out of it again: it would
          * be caught at its end (the route's own lane excepted) */
@@ -1347,7 +1358,8 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
             }
         }
     }
-    rej = rule_lane(w, sc, m, target, tr);
+    rej = rule_lane(p, w, sc, m, target, tr,
+                    is_lateral(m) && p->lc_abortable == 0.0 && (lat == NULL || lat->committed != m));
     if (rej == CORMP_REJ_NONE && is_lateral(m)) {
         rej = rule_lateral(w, sc, m, target, lat);
     }

@@ -353,6 +353,42 @@ static void lane_change_that_cannot_be_aborted_waits_for_the_car_beside_to_pass(
     assert_true(clear > 0.5);
 }
 
+/* Two lanes, the route's lane the right one, the left one ending 130 m
+ * ahead (a turning lane the route does not take), the ego at 8.75 m/s. A
+ * platform that can abort may start a change into it (it aborts if the end
+ * comes too close). One that cannot only starts a change into such a lane
+ * when the lane goes on past the change's own end, the dwell after it and a
+ * change back out (SUMO grid, seed 32: a change started at the margin of the
+ * lane rule failed it a cycle later, was held, and the ego stood at the end
+ * of the left lane for the rest of the run). */
+static void setup_lane_ending(double end_X)
+{
+    sim_init(&sim, 2, 14.0);
+    sim.v = 8.75;
+    sim.lane_end_X[1] = end_X;
+    g_exit_X = 700.0;
+}
+
+static void lane_change_that_cannot_be_aborted_is_not_started_into_a_lane_ending_too_soon(void **state)
+{
+    (void)state;
+    start(CORMP_PROFILE_REGULAR);
+    setup_lane_ending(130.0);
+    (void)cycle();
+    assert_int_equal(out.eval[CORMP_M_CLL].reject, CORMP_REJ_NONE);
+
+    start_no_abort();
+    setup_lane_ending(130.0);
+    (void)cycle();
+    assert_int_equal(out.eval[CORMP_M_CLL].reject, CORMP_REJ_NO_LANE);
+
+    start_no_abort();
+    setup_lane_ending(180.0); /* far enough for the change, the dwell and the change back */
+    (void)cycle();
+    assert_int_equal(out.eval[CORMP_M_CLL].reject, CORMP_REJ_NONE);
+    g_exit_X = -1.0;
+}
+
 static double bezier_max(const double c[4])
 {
     int j;
@@ -589,6 +625,7 @@ int main(void)
         cmocka_unit_test(lane_change_executed_faster_than_planned_is_continued_not_aborted),
         cmocka_unit_test(lane_change_the_platform_cannot_abort_is_held_not_aborted),
         cmocka_unit_test(lane_change_that_cannot_be_aborted_waits_for_the_car_beside_to_pass),
+        cmocka_unit_test(lane_change_that_cannot_be_aborted_is_not_started_into_a_lane_ending_too_soon),
         cmocka_unit_test(exit_three_lanes_over_is_reached_lane_by_lane),
         cmocka_unit_test(solid_line_blocks_the_lane_change_a_dashed_line_allows),
         cmocka_unit_test(busy_three_lane_road_speed_limit_never_exceeded),
