@@ -22,7 +22,9 @@ typedef enum {
     CORMP_REJ_INPUT = 1,       /* the world snapshot was invalid: nothing is planned on it */
     CORMP_REJ_NO_LANE = 2,     /* the target lane does not exist (or ends within the maneuver; for a
                                   change into a lane other than the a-priori one, within the maneuver
-                                  plus one more lane change distance: no way out of it before its end) */
+                                  plus one more lane change distance: no way out of it before its end;
+                                  for such a change that cannot be aborted, lc_abortable 0, within the
+                                  change's own distance, the dwell and one more change) */
     CORMP_REJ_LANE_TYPE = 3,   /* target lane is a shoulder or emergency lane */
     CORMP_REJ_RESTRICTED = 4,  /* target lane is restricted (bus, HOV, closed) */
     CORMP_REJ_SOLID_LINE = 5,  /* a solid or double line (or road edge) would be crossed */
@@ -39,7 +41,11 @@ typedef enum {
     CORMP_REJ_TTC = 14,        /* time to collision below ttc_min_s (the same exception) */
     CORMP_REJ_NUMERIC = 15,    /* V, a mu, the trajectory or a control point is not finite (a second
                                   line of defence behind validation: a NaN is never chosen) */
-    CORMP_REJ_COUNT = 16
+    CORMP_REJ_CUT_IN = 16,     /* a lane change the platform cannot abort (params.lc_abortable 0) would
+                                  start with a vehicle in the target lane that is not wholly ahead of the
+                                  ego less than its RSS distance behind the ego's rear; checked after
+                                  TTC (numbered last to keep the other values) */
+    CORMP_REJ_COUNT = 17
 } cormp_reject_t;
 
 /* Resource state from its mu (thresholds in params). */
