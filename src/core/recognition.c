@@ -26,10 +26,12 @@
  *   - in a lane, |vy_rel| > CORMP_LAT_TURN_MPS toward an existing neighbour lane:
  *     P1y = y0 + vy T/3 (the lateral speed it has now), P2y = P3y = that
  *     lane's centre at x3 if vy * T reaches it, else y0 + vy T;
- *   - the same toward its own lane's centre when it is more than
- *     CORMP_CENTRE_TOL_M off it and moving back toward it (the end of a lane
- *     change, or a car that drifted and corrects): it is not held on its
- *     offset, which would keep it on the lane line;
+ *   - the same toward its own lane's centre when it is off it and moving
+ *     back toward it (the end of a lane change, or a car that drifted and
+ *     corrects), however near the centre: it is not held on its offset, which
+ *     would keep it on the lane line, and not carried on into the next lane
+ *     (the last half metre of a change still has a lateral speed above
+ *     CORMP_LAT_TURN_MPS);
  *   - pedestrians, bicycles and objects in no lane: a straight line at (vx, vy).
  */
 #include <math.h>
@@ -141,8 +143,12 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
         double vy_rel = o->vy_mps - o->vx_mps * cormp_lane_dy(l, o->x_m);
         double off = o->y_m - cormp_lane_y(l, o->x_m);
         if (fabs(vy_rel) > CORMP_LAT_TURN_MPS) {
-            if (vy_rel * off < 0.0 && fabs(off) > CORMP_CENTRE_TOL_M) {
-                next = lane; /* moving back toward its own lane's centre: completing a change */
+            if (vy_rel * off < 0.0) {
+                /* moving back toward its own lane's centre: completing a
+                 * change (or correcting a drift), however near the centre
+                 * it is already; its heading settles there, it does not
+                 * go on into the next lane */
+                next = lane;
             } else {
                 next = cormp_lane_of_rel(sc, (int)l->rel_index + (vy_rel > 0.0 ? 1 : -1));
             }

@@ -820,6 +820,25 @@ static void lateral_moves_relative_to_the_lane_are_predicted_by_their_direction(
     NEAR(pred_end_y(0), 3.5, 0.01);
 }
 
+/* The last half metre of a lane change from lane +2 into lane +1 (lateral
+ * speed still 1.3 m/s, 0.45 m from lane +1's centre, moving toward it; a
+ * highway-env car ends its changes like this): it settles on lane +1's centre
+ * and is no cut-in into the ego lane, which keeping the lane beside it at the
+ * same speed shows. It was predicted on into the ego lane, KLS's safety went
+ * down and the ego moved away right, then came back. */
+static void lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane(void **state)
+{
+    (void)state;
+    road(3, 0);
+    w.ego.speed_mps = 20.0;
+    add_obj(CORMP_CLASS_CAR, 25.0, 3.5 + 0.45, 20.0, -1.3);
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(pred_end_y(0), 3.5, 0.01);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    assert_true(out.eval[CORMP_M_KLS].mu[CORMP_R_SAFETY] > 0.99);
+    assert_int_equal(out.maneuver, CORMP_M_KLS);
+}
+
 /* Dense traffic with wide vehicles in narrow lanes (NGSIM US-101: 3.1-3.5 m
  * lanes, 2.3-2.4 m wide vehicles): a car passing in the adjacent lane,
  * 0.75 m clear of the ego's footprint, is no collision for keeping the lane
@@ -1502,6 +1521,7 @@ int main(void)
         T(nothing_feasible_gives_the_flagged_emergency_fallback),
         T(object_following_a_sloped_lane_is_predicted_along_it),
         T(lateral_moves_relative_to_the_lane_are_predicted_by_their_direction),
+        T(lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane),
         T(car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane),
         T(car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane),
         T(nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuver),
