@@ -130,6 +130,8 @@ typedef struct {
     uint8_t follower;             /* behind the ego and laterally overlapping it at t = 0 */
     uint8_t stopped;              /* |v| < 0.5 m/s */
     double hx, hy;                /* half extents of the axis-aligned box around the footprint */
+    double hl, hw;                /* half length and half width of the footprint itself */
+    double cos_h, sin_h;          /* its heading in ego axes */
     double unc0_m;                /* sigma_k * pos_std_m */
     double vx, vy;                /* ground velocity in ego axes */
     double weight;                /* crowdedness weight: class weight * exist_prob */

@@ -248,6 +248,39 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
     }
 }
 
+/* Lateral clearance at sample k across the ego's direction of travel there
+ * (the path's tangent), between the ego's footprint (aligned with it) and
+ * the object's, both projected on the path's normal; the object's with
+ * lon_m added to its length, and at its own heading or its predicted
+ * direction of motion, whichever projects wider. The boxes in ego axes
+ * measure the clearance along the ego frame's y: while the ego's heading is
+ * off its lane (a lane change under way) the lanes slope in that frame, and
+ * two cars parallel in adjacent lanes, one a few metres behind the other,
+ * overlap in y although they are a lane apart. Both footprints lie within
+ * their projections on any axis, so a clearance on this axis is one the
+ * footprints have. */
+static double normal_clearance(const cormp_pred_t *pr, const path_t *pa, const cormp_traj_t *tr, int n, int k,
+                               double hw_e, double lon_m)
+{
+    double f = tr->s[k] * pa->inv_ds;
+    int j = (int)cormp_clamp(floor(f), 0.0, (double)(PATH_TAB - 1));
+    double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
+    double tx = 1.0 / sqrt(1.0 + sl * sl), ty = sl * tx;
+    double dn = fabs((pr->y[k] - tr->y[k]) * tx - (pr->x[k] - tr->s[k]) * ty);
+    double hl = pr->hl + lon_m;
+    double ext = hl * fabs(pr->sin_h * tx - pr->cos_h * ty) + pr->hw * fabs(pr->cos_h * tx + pr->sin_h * ty);
+    int k0 = k < n - 1 ? k : k - 1;
+    if (k0 >= 0) {
+        double mx = pr->x[k0 + 1] - pr->x[k0], my = pr->y[k0 + 1] - pr->y[k0];
+        double ml = sqrt(mx * mx + my * my);
+        if (ml > 1e-3) {
+            double c = mx / ml, sn = my / ml;
+            ext = cormp_max(ext, hl * fabs(sn * tx - c * ty) + pr->hw * fabs(c * tx + sn * ty));
+        }
+    }
+    return dn - ext - hw_e;
+}
+
 /* Side by side with the ego now (longitudinally within the collision
  * margin) and laterally clear: half of the present clearance, the collision
  * margin for this object (no maneuver can change the present; one that
@@ -1121,7 +1154,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double safety0 = safety, ttc0 = ttc_min, gap0 = gap_min; /* what the bounds were made from */
         k = -1;
         while (k < n - 1) { /* a while loop: the skip below moves k on */
-            double dx, lonc, unc, ulat, lat_m, latc, lat_meet, mu_lat;
+            double dx, lonc, unc, ulat, lat_m, latc_ax, latc, lat_meet, mu_lat;
             k++;
             dx = pr->x[k] - tr->s[k];
             lonc = fabs(dx) - pr->hx - hx_e;
@@ -1138,9 +1171,14 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             unc = pr->unc0_m + g_unc[k];
             ulat = pr->unc0_m + g_lat[k];
             lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
-            latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+            latc_ax = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+            latc = latc_ax;
+            if (latc_ax < lat_need + ulat) {
+                latc = cormp_max(latc_ax, normal_clearance(pr, &path, tr, n, k, 0.5 * w->ego.width_m,
+                                                           p->inflate_lon_m + unc));
+            }
             lat_meet = latc;
-            if (dx > 0.0 && curved && latc - path.range < lat_need + ulat) {
+            if (dx > 0.0 && curved && latc_ax - path.range < lat_need + ulat) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));

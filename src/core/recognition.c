@@ -116,6 +116,10 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
     pr->lane = (int8_t)lane;
     pr->hx = 0.5 * o->length_m * ch + 0.5 * o->width_m * sh;
     pr->hy = 0.5 * o->length_m * sh + 0.5 * o->width_m * ch;
+    pr->hl = 0.5 * o->length_m;
+    pr->hw = 0.5 * o->width_m;
+    pr->cos_h = o->heading_rad == 0.0 ? 1.0 : cos(o->heading_rad);
+    pr->sin_h = o->heading_rad == 0.0 ? 0.0 : sin(o->heading_rad);
     pr->unc0_m = p->sigma_k * o->pos_std_m;
     pr->vx = o->vx_mps;
     pr->vy = o->vy_mps;

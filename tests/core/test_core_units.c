@@ -839,6 +839,54 @@ static void lane_change_ending_near_the_centre_is_not_predicted_into_the_next_la
     assert_int_equal(out.maneuver, CORMP_M_KLS);
 }
 
+/* Half way through a lane change to the right, executed with 0.18 rad of
+ * heading (highway-env's controller): 1.8 m right of the ego lane's centre,
+ * the lanes slope by tan(0.18) in the ego frame. A car 18 m ahead in the ego
+ * lane (the origin), 6 m/s slower, is passed in the target lane one lane
+ * apart: finishing the change is feasible. In ego axes the two footprints
+ * (the car's box widened by its heading) overlapped in y where the ego went
+ * by it, 3.3 m apart along y but 4 m across the lanes, and the change was
+ * rejected COLLISION and aborted. A car beside the ego's place in the target
+ * lane is still a collision. */
+static void lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origin_lane(void **state)
+{
+    const double hd = 0.18, sl = tan(0.18);
+    int l, pass;
+    (void)state;
+    for (pass = 0; pass < 2; pass++) {
+        cormp_object_t *o;
+        double yl, x0, vo;
+        road(2, 1);
+        w.ego.speed_mps = 25.0;
+        w.ego.heading_rad = -hd;
+        w.ego.length_m = 5.0;
+        w.ego.width_m = 2.0;
+        for (l = 0; l < 2; l++) {
+            w.lane[l].width_m = 4.0;
+            w.lane[l].c[0] = 1.8 - 4.0 * (double)(1 - l);
+            w.lane[l].c[1] = sl;
+            w.lane[l].speed_limit_mps = 30.0;
+        }
+        /* the car 18 m ahead in the origin lane; then 2 m ahead in the
+         * target lane at the ego's speed */
+        x0 = pass == 0 ? 18.0 : 2.0;
+        yl = pass == 0 ? 1.8 : -2.2;
+        vo = pass == 0 ? 18.5 : 25.0;
+        o = add_obj(CORMP_CLASS_CAR, x0, yl + sl * x0, vo * cos(hd), vo * sin(hd));
+        o->heading_rad = hd;
+        o->length_m = 5.0;
+        o->width_m = 2.0;
+        assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+        assert_int_equal(step(), CORMP_OK);
+        if (pass == 0) {
+            assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_NONE);
+            assert_true(out.eval[CORMP_M_CLR].mu[CORMP_R_SAFETY] > 0.5);
+        } else {
+            assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_COLLISION);
+        }
+    }
+}
+
 /* Dense traffic with wide vehicles in narrow lanes (NGSIM US-101: 3.1-3.5 m
  * lanes, 2.3-2.4 m wide vehicles): a car passing in the adjacent lane,
  * 0.75 m clear of the ego's footprint, is no collision for keeping the lane
@@ -1522,6 +1570,7 @@ int main(void)
         T(object_following_a_sloped_lane_is_predicted_along_it),
         T(lateral_moves_relative_to_the_lane_are_predicted_by_their_direction),
         T(lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane),
+        T(lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origin_lane),
         T(car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane),
         T(car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane),
         T(nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuver),
