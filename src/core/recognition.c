@@ -24,8 +24,10 @@
  *     lateral offset d = y0 - yc(x0): P0y = y0, P1y = y0 + yc'(x0) D/3,
  *     P2y = P3y - yc'(x3) D/3, P3y = yc(x3) + d (Hermite end tangents);
  *   - in a lane, |vy_rel| > CORMP_LAT_TURN_MPS toward an existing neighbour lane:
- *     P1y = y0 + vy T/3 (the lateral speed it has now), P2y = P3y = that
- *     lane's centre at x3 if vy * T reaches it, else y0 + vy T;
+ *     P3y = that lane's centre at x3 if vy_rel * T reaches it, else where
+ *     following its lane plus vy_rel T takes it; P1y = y0 + vy T/3 (the
+ *     velocity it has now; its part across the lane at most what reaches
+ *     P3), P2y = P3y - yt'(x3) D/3 (the end tangent along that lane);
  *   - the same toward its own lane's centre when it is off it and moving
  *     back toward it (the end of a lane change, or a car that drifted and
  *     corrects), however near the centre: it is not held on its offset, which
@@ -162,12 +164,17 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
             double base = cormp_lane_y(l, x3) + off; /* where following its lane would take it */
             double drift = base + vy_rel * T;
             double y3 = (fabs(drift - base) >= fabs(yt - base)) ? yt : drift;
-            double p1 = o->y_m + o->vy_mps * T / 3.0;
-            if ((p1 - o->y_m) * (p1 - y3) > 0.0) {
-                p1 = y3; /* never overshoot the target lane */
+            /* P1 along its present velocity, P2 along the lane it ends in:
+             * relative to the lanes, which slope in the ego frame when the
+             * ego's heading is off them (with P2 = P3 and P1 compared in ego
+             * axes, a lane slope of 0.2 bent the path a metre back toward
+             * the lane it leaves) */
+            double rel1 = vy_rel * T / 3.0, rel3 = y3 - base;
+            if (rel1 * (rel1 - rel3) > 0.0) {
+                rel1 = rel3; /* never overshoot the target lane */
             }
-            pr->ctrl_y[1] = p1;
-            pr->ctrl_y[2] = y3;
+            pr->ctrl_y[1] = o->y_m + cormp_lane_dy(l, o->x_m) * D / 3.0 + rel1;
+            pr->ctrl_y[2] = y3 - cormp_lane_dy(&w->lane[next], x3) * D / 3.0;
             pr->ctrl_y[3] = y3;
         } else {
             double d = o->y_m - cormp_lane_y(l, o->x_m);

@@ -887,6 +887,44 @@ static void lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origi
     }
 }
 
+/* A car ending its lane change into lane +2, 0.84 m short of that lane's
+ * centre and moving toward it at 2.4 m/s across the lane, is predicted the
+ * same relative to its lanes whether they run along the ego frame's x or
+ * slope by 0.2 in it (the ego's heading off its lane during its own change,
+ * as in highway-env): 2 s ahead it is within 0.1 m of the same offset from
+ * lane +2's centre. With the end tangent flat in ego axes the sloped case
+ * was 1.2 m from that centre, toward the lane the ego was changing into. */
+static void lane_change_prediction_does_not_depend_on_the_ego_frame_rotation(void **state)
+{
+    double rel[2];
+    int pass;
+    (void)state;
+    for (pass = 0; pass < 2; pass++) {
+        const double sl = pass == 0 ? 0.0 : -0.2;
+        int l, i, k;
+        double x0 = 2.4, yc2;
+        road(3, 0);
+        w.ego.speed_mps = 21.5;
+        w.ego.heading_rad = -atan(sl);
+        for (l = 0; l < 3; l++) {
+            w.lane[l].width_m = 4.0;
+            w.lane[l].c[0] = 4.0 * (double)l;
+            w.lane[l].c[1] = sl;
+            w.lane[l].speed_limit_mps = 30.0;
+        }
+        yc2 = 8.0 + sl * x0;
+        add_obj(CORMP_CLASS_CAR, x0, yc2 - 0.84, 20.3, 20.3 * sl + 2.4);
+        assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+        assert_int_equal(step(), CORMP_OK);
+        i = pred_of(0);
+        assert_true(i >= 0);
+        k = (ctx.scene.n_samples - 1) / 2;
+        rel[pass] = ctx.scene.pred[i].y[k] - cormp_lane_y(&w.lane[2], ctx.scene.pred[i].x[k]);
+    }
+    assert_true(rel[0] > -0.84 && rel[0] <= 0.0); /* on its way to the centre */
+    NEAR(rel[1], rel[0], 0.1);
+}
+
 /* Dense traffic with wide vehicles in narrow lanes (NGSIM US-101: 3.1-3.5 m
  * lanes, 2.3-2.4 m wide vehicles): a car passing in the adjacent lane,
  * 0.75 m clear of the ego's footprint, is no collision for keeping the lane
@@ -1570,6 +1608,7 @@ int main(void)
         T(object_following_a_sloped_lane_is_predicted_along_it),
         T(lateral_moves_relative_to_the_lane_are_predicted_by_their_direction),
         T(lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane),
+        T(lane_change_prediction_does_not_depend_on_the_ego_frame_rotation),
         T(lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origin_lane),
         T(car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane),
         T(car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane),
