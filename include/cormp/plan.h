@@ -151,7 +151,8 @@ typedef struct {
     double a_lat_peak_mps2;
     double a_lon_peak_mps2;
     double mu_safety;             /* safety resource, computed with the collision/TTC pass */
-    double slope_max;             /* steepest |dy/dx| of the lateral transition */
+    double slope_max;             /* steepest |dy/dx| of the lateral transition, in ego axes */
+    double slope_lane;            /* the same across the lanes (the move relative to the origin lane) */
     double path_smax_m;           /* extent of the path table used for meeting points */
     double ytab[CORMP_PATH_TAB + 1]; /* path y at s = j * path_smax_m / CORMP_PATH_TAB */
     int8_t target_lane;           /* world.lane index the maneuver drives to */

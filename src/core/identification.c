@@ -41,7 +41,9 @@
  * 3 |dy| / |m0| (not below 40 %), where the cubic stops overshooting.
  * Lateral acceleration a_lat = v^2 |y''(s)| (small-slope curvature), which is
  * 6 dy / T^2 at the ends of a straight-road change plus v^2 times the lane
- * curvature. A lane change whose slope 1.5 dy / D exceeds CORMP_LC_SLOPE_MAX
+ * curvature. A lane change whose slope 1.5 dy / D across the lanes (dy the
+ * target centre's offset at D from the origin lane's, less the ego's present
+ * offset) exceeds CORMP_LC_SLOPE_MAX
  * is rejected DYNAMICS (a car cannot move sideways at walking pace).
  *
  * Feasibility, in the order of cormp_reject_t; the first rule that fails is
@@ -726,8 +728,14 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     }
     {
         double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
+        /* across the lanes: with the ego's heading off its lane (or on a
+         * curve) the lanes themselves slope in ego axes; that slope is no
+         * sideways move (at 0.27 rad of heading, highway-env at 16 m/s, it
+         * made a change under way four times as steep as it is) */
+        double dy_lane = cormp_lane_y(lt, D) - cormp_lane_y(l0, D) - path.off0;
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
+        tr->slope_lane = 1.5 * fabs(dy_lane) / D;
         int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
         uint8_t cand[CORMP_MAX_LANES] = {0};
         int cand_ready = 0; /* cand is filled when first needed */
@@ -854,7 +862,7 @@ static int rule_dynamics(const cormp_params_t *p, const cormp_scene_t *sc, int m
             return CORMP_REJ_DYNAMICS;
         }
     }
-    if (is_lateral(m) && tr->slope_max > CORMP_LC_SLOPE_MAX) {
+    if (is_lateral(m) && tr->slope_lane > CORMP_LC_SLOPE_MAX) {
         return CORMP_REJ_DYNAMICS;
     }
     return CORMP_REJ_NONE;

@@ -925,6 +925,38 @@ static void lane_change_prediction_does_not_depend_on_the_ego_frame_rotation(voi
     NEAR(rel[1], rel[0], 0.1);
 }
 
+/* A change to the right under way at 16 m/s with 0.27 rad of heading
+ * (highway-env's controller), 1.9 m right of the origin lane's centre: the
+ * lanes slope by tan(0.27) in the ego frame, which is no sideways move, and
+ * finishing the change is not rejected DYNAMICS (the slope in ego axes was
+ * taken for the change's, 0.48 against CORMP_LC_SLOPE_MAX 0.3, and the
+ * change aborted). A change from standstill that covers 5 m in its 6 s is
+ * still too steep. */
+static void lane_change_under_way_is_judged_steep_across_the_lanes_not_in_ego_axes(void **state)
+{
+    const double sl = tan(0.27);
+    int l;
+    (void)state;
+    road(2, 1);
+    w.ego.speed_mps = 16.0;
+    w.ego.heading_rad = -0.27;
+    for (l = 0; l < 2; l++) {
+        w.lane[l].width_m = 4.0;
+        w.lane[l].c[0] = 1.9 - 4.0 * (double)(1 - l);
+        w.lane[l].c[1] = sl;
+        w.lane[l].speed_limit_mps = 30.0;
+    }
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_NONE);
+
+    road(2, 1);
+    w.ego.speed_mps = 0.0;
+    P.accel_mps2 = 0.3;
+    assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_DYNAMICS);
+}
+
 /* Dense traffic with wide vehicles in narrow lanes (NGSIM US-101: 3.1-3.5 m
  * lanes, 2.3-2.4 m wide vehicles): a car passing in the adjacent lane,
  * 0.75 m clear of the ego's footprint, is no collision for keeping the lane
@@ -1610,6 +1642,7 @@ int main(void)
         T(lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane),
         T(lane_change_prediction_does_not_depend_on_the_ego_frame_rotation),
         T(lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origin_lane),
+        T(lane_change_under_way_is_judged_steep_across_the_lanes_not_in_ego_axes),
         T(car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane),
         T(car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane),
         T(nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuver),
