@@ -136,6 +136,8 @@ typedef struct {
     uint8_t follower;             /* behind the ego and laterally overlapping it at t = 0 */
     uint8_t stopped;              /* |v| < 0.5 m/s */
     double hx, hy;                /* half extents of the axis-aligned box around the footprint */
+    double hl, hw;                /* half length and half width of the footprint itself */
+    double cos_h, sin_h;          /* its heading in ego axes */
     double unc0_m;                /* sigma_k * pos_std_m */
     double vx, vy;                /* ground velocity in ego axes */
     double weight;                /* crowdedness weight: class weight * exist_prob */
@@ -155,7 +157,8 @@ typedef struct {
     double a_lat_peak_mps2;
     double a_lon_peak_mps2;
     double mu_safety;             /* safety resource, computed with the collision/TTC pass */
-    double slope_max;             /* steepest |dy/dx| of the lateral transition */
+    double slope_max;             /* steepest |dy/dx| of the lateral transition, in ego axes */
+    double slope_lane;            /* the same across the lanes (the move relative to the origin lane) */
     double path_smax_m;           /* extent of the path table used for meeting points */
     double ytab[CORMP_PATH_TAB + 1]; /* path y at s = j * path_smax_m / CORMP_PATH_TAB */
     int8_t target_lane;           /* world.lane index the maneuver drives to */

@@ -41,7 +41,9 @@
  * 3 |dy| / |m0| (not below 40 %), where the cubic stops overshooting.
  * Lateral acceleration a_lat = v^2 |y''(s)| (small-slope curvature), which is
  * 6 dy / T^2 at the ends of a straight-road change plus v^2 times the lane
- * curvature. A lane change whose slope 1.5 dy / D exceeds CORMP_LC_SLOPE_MAX
+ * curvature. A lane change whose slope 1.5 dy / D across the lanes (dy the
+ * target centre's offset at D from the origin lane's, less the ego's present
+ * offset) exceeds CORMP_LC_SLOPE_MAX
  * is rejected DYNAMICS (a car cannot move sideways at walking pace).
  *
  * Feasibility, in the order of cormp_reject_t; the first rule that fails is
@@ -246,6 +248,39 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
         sx0[c] = c == nc - 1 ? x0 : cormp_min(x0, sx0[c + 1]);
         sd[c] = c == nc - 1 ? D : cormp_min(D, sd[c + 1]);
     }
+}
+
+/* Lateral clearance at sample k across the ego's direction of travel there
+ * (the path's tangent), between the ego's footprint (aligned with it) and
+ * the object's, both projected on the path's normal; the object's with
+ * lon_m added to its length, and at its own heading or its predicted
+ * direction of motion, whichever projects wider. The boxes in ego axes
+ * measure the clearance along the ego frame's y: while the ego's heading is
+ * off its lane (a lane change under way) the lanes slope in that frame, and
+ * two cars parallel in adjacent lanes, one a few metres behind the other,
+ * overlap in y although they are a lane apart. Both footprints lie within
+ * their projections on any axis, so a clearance on this axis is one the
+ * footprints have. */
+static double normal_clearance(const cormp_pred_t *pr, const path_t *pa, const cormp_traj_t *tr, int n, int k,
+                               double hw_e, double lon_m)
+{
+    double f = tr->s[k] * pa->inv_ds;
+    int j = (int)cormp_clamp(floor(f), 0.0, (double)(PATH_TAB - 1));
+    double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
+    double tx = 1.0 / sqrt(1.0 + sl * sl), ty = sl * tx;
+    double dn = fabs((pr->y[k] - tr->y[k]) * tx - (pr->x[k] - tr->s[k]) * ty);
+    double hl = pr->hl + lon_m;
+    double ext = hl * fabs(pr->sin_h * tx - pr->cos_h * ty) + pr->hw * fabs(pr->cos_h * tx + pr->sin_h * ty);
+    int k0 = k < n - 1 ? k : k - 1;
+    if (k0 >= 0) {
+        double mx = pr->x[k0 + 1] - pr->x[k0], my = pr->y[k0 + 1] - pr->y[k0];
+        double ml = sqrt(mx * mx + my * my);
+        if (ml > 1e-3) {
+            double c = mx / ml, sn = my / ml;
+            ext = cormp_max(ext, hl * fabs(sn * tx - c * ty) + pr->hw * fabs(c * tx + sn * ty));
+        }
+    }
+    return dn - ext - hw_e;
 }
 
 /* Side by side with the ego now (longitudinally within the collision
@@ -693,8 +728,14 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     }
     {
         double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
+        /* across the lanes: with the ego's heading off its lane (or on a
+         * curve) the lanes themselves slope in ego axes; that slope is no
+         * sideways move (at 0.27 rad of heading, highway-env at 16 m/s, it
+         * made a change under way four times as steep as it is) */
+        double dy_lane = cormp_lane_y(lt, D) - cormp_lane_y(l0, D) - path.off0;
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
+        tr->slope_lane = 1.5 * fabs(dy_lane) / D;
         int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
         uint8_t cand[CORMP_MAX_LANES] = {0};
         int cand_ready = 0; /* cand is filled when first needed */
@@ -832,7 +873,7 @@ static int rule_dynamics(const cormp_params_t *p, const cormp_scene_t *sc, int m
             return CORMP_REJ_DYNAMICS;
         }
     }
-    if (is_lateral(m) && tr->slope_max > CORMP_LC_SLOPE_MAX) {
+    if (is_lateral(m) && tr->slope_lane > CORMP_LC_SLOPE_MAX) {
         return CORMP_REJ_DYNAMICS;
     }
     return CORMP_REJ_NONE;
@@ -1132,7 +1173,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         double safety0 = safety, ttc0 = ttc_min, gap0 = gap_min; /* what the bounds were made from */
         k = -1;
         while (k < n - 1) { /* a while loop: the skip below moves k on */
-            double dx, lonc, unc, ulat, lat_m, latc, lat_meet, mu_lat;
+            double dx, lonc, unc, ulat, lat_m, latc_ax, latc, lat_meet, mu_lat;
             k++;
             dx = pr->x[k] - tr->s[k];
             lonc = fabs(dx) - pr->hx - hx_e;
@@ -1149,9 +1190,14 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             unc = pr->unc0_m + g_unc[k];
             ulat = pr->unc0_m + g_lat[k];
             lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
-            latc = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+            latc_ax = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
+            latc = latc_ax;
+            if (latc_ax < lat_need + ulat) {
+                latc = cormp_max(latc_ax, normal_clearance(pr, &path, tr, n, k, 0.5 * w->ego.width_m,
+                                                           p->inflate_lon_m + unc));
+            }
             lat_meet = latc;
-            if (dx > 0.0 && curved && latc - path.range < lat_need + ulat) {
+            if (dx > 0.0 && curved && latc_ax - path.range < lat_need + ulat) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));

@@ -826,6 +826,143 @@ static void lateral_moves_relative_to_the_lane_are_predicted_by_their_direction(
     NEAR(pred_end_y(0), 3.5, 0.01);
 }
 
+/* The last half metre of a lane change from lane +2 into lane +1 (lateral
+ * speed still 1.3 m/s, 0.45 m from lane +1's centre, moving toward it; a
+ * highway-env car ends its changes like this): it settles on lane +1's centre
+ * and is no cut-in into the ego lane, which keeping the lane beside it at the
+ * same speed shows. It was predicted on into the ego lane, KLS's safety went
+ * down and the ego moved away right, then came back. */
+static void lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane(void **state)
+{
+    (void)state;
+    road(3, 0);
+    w.ego.speed_mps = 20.0;
+    add_obj(CORMP_CLASS_CAR, 25.0, 3.5 + 0.45, 20.0, -1.3);
+    assert_int_equal(step(), CORMP_OK);
+    NEAR(pred_end_y(0), 3.5, 0.01);
+    assert_true(out.eval[CORMP_M_KLS].feasible);
+    assert_true(out.eval[CORMP_M_KLS].mu[CORMP_R_SAFETY] > 0.99);
+    assert_int_equal(out.maneuver, CORMP_M_KLS);
+}
+
+/* Half way through a lane change to the right, executed with 0.18 rad of
+ * heading (highway-env's controller): 1.8 m right of the ego lane's centre,
+ * the lanes slope by tan(0.18) in the ego frame. A car 18 m ahead in the ego
+ * lane (the origin), 6 m/s slower, is passed in the target lane one lane
+ * apart: finishing the change is feasible. In ego axes the two footprints
+ * (the car's box widened by its heading) overlapped in y where the ego went
+ * by it, 3.3 m apart along y but 4 m across the lanes, and the change was
+ * rejected COLLISION and aborted. A car beside the ego's place in the target
+ * lane is still a collision. */
+static void lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origin_lane(void **state)
+{
+    const double hd = 0.18, sl = tan(0.18);
+    int l, pass;
+    (void)state;
+    for (pass = 0; pass < 2; pass++) {
+        cormp_object_t *o;
+        double yl, x0, vo;
+        road(2, 1);
+        w.ego.speed_mps = 25.0;
+        w.ego.heading_rad = -hd;
+        w.ego.length_m = 5.0;
+        w.ego.width_m = 2.0;
+        for (l = 0; l < 2; l++) {
+            w.lane[l].width_m = 4.0;
+            w.lane[l].c[0] = 1.8 - 4.0 * (double)(1 - l);
+            w.lane[l].c[1] = sl;
+            w.lane[l].speed_limit_mps = 30.0;
+        }
+        /* the car 18 m ahead in the origin lane; then 2 m ahead in the
+         * target lane at the ego's speed */
+        x0 = pass == 0 ? 18.0 : 2.0;
+        yl = pass == 0 ? 1.8 : -2.2;
+        vo = pass == 0 ? 18.5 : 25.0;
+        o = add_obj(CORMP_CLASS_CAR, x0, yl + sl * x0, vo * cos(hd), vo * sin(hd));
+        o->heading_rad = hd;
+        o->length_m = 5.0;
+        o->width_m = 2.0;
+        assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+        assert_int_equal(step(), CORMP_OK);
+        if (pass == 0) {
+            assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_NONE);
+            assert_true(out.eval[CORMP_M_CLR].mu[CORMP_R_SAFETY] > 0.5);
+        } else {
+            assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_COLLISION);
+        }
+    }
+}
+
+/* A car ending its lane change into lane +2, 0.84 m short of that lane's
+ * centre and moving toward it at 2.4 m/s across the lane, is predicted the
+ * same relative to its lanes whether they run along the ego frame's x or
+ * slope by 0.2 in it (the ego's heading off its lane during its own change,
+ * as in highway-env): 2 s ahead it is within 0.1 m of the same offset from
+ * lane +2's centre. With the end tangent flat in ego axes the sloped case
+ * was 1.2 m from that centre, toward the lane the ego was changing into. */
+static void lane_change_prediction_does_not_depend_on_the_ego_frame_rotation(void **state)
+{
+    double rel[2];
+    int pass;
+    (void)state;
+    for (pass = 0; pass < 2; pass++) {
+        const double sl = pass == 0 ? 0.0 : -0.2;
+        int l, i, k;
+        double x0 = 2.4, yc2;
+        road(3, 0);
+        w.ego.speed_mps = 21.5;
+        w.ego.heading_rad = -atan(sl);
+        for (l = 0; l < 3; l++) {
+            w.lane[l].width_m = 4.0;
+            w.lane[l].c[0] = 4.0 * (double)l;
+            w.lane[l].c[1] = sl;
+            w.lane[l].speed_limit_mps = 30.0;
+        }
+        yc2 = 8.0 + sl * x0;
+        add_obj(CORMP_CLASS_CAR, x0, yc2 - 0.84, 20.3, 20.3 * sl + 2.4);
+        assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+        assert_int_equal(step(), CORMP_OK);
+        i = pred_of(0);
+        assert_true(i >= 0);
+        k = (ctx.scene.n_samples - 1) / 2;
+        rel[pass] = ctx.scene.pred[i].y[k] - cormp_lane_y(&w.lane[2], ctx.scene.pred[i].x[k]);
+    }
+    assert_true(rel[0] > -0.84 && rel[0] <= 0.0); /* on its way to the centre */
+    NEAR(rel[1], rel[0], 0.1);
+}
+
+/* A change to the right under way at 16 m/s with 0.27 rad of heading
+ * (highway-env's controller), 1.9 m right of the origin lane's centre: the
+ * lanes slope by tan(0.27) in the ego frame, which is no sideways move, and
+ * finishing the change is not rejected DYNAMICS (the slope in ego axes was
+ * taken for the change's, 0.48 against CORMP_LC_SLOPE_MAX 0.3, and the
+ * change aborted). A change from standstill that covers 5 m in its 6 s is
+ * still too steep. */
+static void lane_change_under_way_is_judged_steep_across_the_lanes_not_in_ego_axes(void **state)
+{
+    const double sl = tan(0.27);
+    int l;
+    (void)state;
+    road(2, 1);
+    w.ego.speed_mps = 16.0;
+    w.ego.heading_rad = -0.27;
+    for (l = 0; l < 2; l++) {
+        w.lane[l].width_m = 4.0;
+        w.lane[l].c[0] = 1.9 - 4.0 * (double)(1 - l);
+        w.lane[l].c[1] = sl;
+        w.lane[l].speed_limit_mps = 30.0;
+    }
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_NONE);
+
+    road(2, 1);
+    w.ego.speed_mps = 0.0;
+    P.accel_mps2 = 0.3;
+    assert_int_equal(cormp_init(&ctx, &P), CORMP_OK);
+    assert_int_equal(step(), CORMP_OK);
+    assert_int_equal(rej(CORMP_M_CLR), CORMP_REJ_DYNAMICS);
+}
+
 /* Dense traffic with wide vehicles in narrow lanes (NGSIM US-101: 3.1-3.5 m
  * lanes, 2.3-2.4 m wide vehicles): a car passing in the adjacent lane,
  * 0.75 m clear of the ego's footprint, is no collision for keeping the lane
@@ -1509,6 +1646,10 @@ int main(void)
         T(nothing_feasible_gives_the_flagged_emergency_fallback),
         T(object_following_a_sloped_lane_is_predicted_along_it),
         T(lateral_moves_relative_to_the_lane_are_predicted_by_their_direction),
+        T(lane_change_ending_near_the_centre_is_not_predicted_into_the_next_lane),
+        T(lane_change_prediction_does_not_depend_on_the_ego_frame_rotation),
+        T(lane_change_under_way_with_a_large_heading_passes_a_car_in_the_origin_lane),
+        T(lane_change_under_way_is_judged_steep_across_the_lanes_not_in_ego_axes),
         T(car_passing_in_a_narrow_adjacent_lane_does_not_block_keeping_the_lane),
         T(car_side_by_side_closer_than_the_margin_leaves_keeping_the_lane),
         T(nothing_feasible_with_the_threat_beside_drives_the_least_bad_maneuver),
