@@ -261,17 +261,30 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
  * overlap in y although they are a lane apart. Both footprints lie within
  * their projections on any axis, so a clearance on this axis is one the
  * footprints have. */
-static double normal_clearance(const cormp_pred_t *pr, const path_t *pa, const cormp_traj_t *tr, int n, int k,
-                               double hw_e, double lon_m)
+static void path_tangent(const path_t *pa, double s, double *tx, double *ty)
 {
-    double f = tr->s[k] * pa->inv_ds;
+    double f = s * pa->inv_ds;
     int j = (int)cormp_clamp(floor(f), 0.0, (double)(PATH_TAB - 1));
     double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
-    double tx = 1.0 / sqrt(1.0 + sl * sl), ty = sl * tx;
+    *tx = 1.0 / sqrt(1.0 + sl * sl);
+    *ty = sl * *tx;
+}
+
+/* (tx, ty): path_tangent() at the ego's s at sample k, the same for every
+ * object: the caller computes it once per sample. Returns the larger of
+ * this clearance and latc_ax, the clearance along the ego frame's y. */
+static double normal_clearance(const cormp_pred_t *pr, const cormp_traj_t *tr, int n, int k, double tx, double ty,
+                               double hw_e, double lon_m, double latc_ax)
+{
     double dn = fabs((pr->y[k] - tr->y[k]) * tx - (pr->x[k] - tr->s[k]) * ty);
     double hl = pr->hl + lon_m;
     double ext = hl * fabs(pr->sin_h * tx - pr->cos_h * ty) + pr->hw * fabs(pr->cos_h * tx + pr->sin_h * ty);
     int k0 = k < n - 1 ? k : k - 1;
+    if (dn - ext - hw_e <= latc_ax) {
+        /* the direction of motion can only widen ext: no larger than latc_ax
+         * either way, and the result is max(latc_ax, clearance) */
+        return latc_ax;
+    }
     if (k0 >= 0) {
         double mx = pr->x[k0 + 1] - pr->x[k0], my = pr->y[k0 + 1] - pr->y[k0];
         double ml = sqrt(mx * mx + my * my);
@@ -280,7 +293,7 @@ static double normal_clearance(const cormp_pred_t *pr, const path_t *pa, const c
             ext = cormp_max(ext, hl * fabs(sn * tx - c * ty) + pr->hw * fabs(c * tx + sn * ty));
         }
     }
-    return dn - ext - hw_e;
+    return cormp_max(latc_ax, dn - ext - hw_e);
 }
 
 /* Side by side with the ego now (longitudinally within the collision
@@ -1017,6 +1030,11 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     path.inv_ds = (double)PATH_TAB / path.s_max;
     memcpy(path.tab, tr->ytab, sizeof path.tab);
     double tlo = path.tab[0], thi = path.tab[0];
+    int flat_path;
+    /* the path's tangent per sample, for normal_clearance(), when first needed */
+    double tan_x[CORMP_MAX_SAMPLES], tan_y[CORMP_MAX_SAMPLES];
+    uint8_t tan_ok[CORMP_MAX_SAMPLES];
+    memset(tan_ok, 0, sizeof tan_ok);
     {
         /* a path that stays within 5 cm laterally: the meeting point is
          * where the ego is now, no table lookup needed */
@@ -1025,6 +1043,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             thi = cormp_max(thi, path.tab[k]);
         }
         curved = thi - tlo > 0.05;
+        flat_path = thi == tlo;
         path.curved = curved;
         path.range = cormp_max(thi - path.tab[0], path.tab[0] - tlo);
     }
@@ -1192,9 +1211,17 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
             latc_ax = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
             latc = latc_ax;
-            if (latc_ax < lat_need + ulat) {
-                latc = cormp_max(latc_ax, normal_clearance(pr, &path, tr, n, k, 0.5 * w->ego.width_m,
-                                                           p->inflate_lon_m + unc));
+            /* A keep-lane path with a constant table (tangent (1, 0) at every
+             * sample) projects the object at least as wide as its box's hy
+             * (lon_m >= 0, the same products) and the ego as hy_e: the
+             * normal clearance cannot exceed latc_ax, no need to compute it. */
+            if (latc_ax < lat_need + ulat && !(flat_path && !is_lateral(m))) {
+                if (!tan_ok[k]) {
+                    path_tangent(&path, tr->s[k], &tan_x[k], &tan_y[k]);
+                    tan_ok[k] = 1;
+                }
+                latc = normal_clearance(pr, tr, n, k, tan_x[k], tan_y[k], 0.5 * w->ego.width_m, p->inflate_lon_m + unc,
+                                        latc_ax);
             }
             lat_meet = latc;
             if (dx > 0.0 && curved && latc_ax - path.range < lat_need + ulat) {
