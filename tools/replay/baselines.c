@@ -6,7 +6,6 @@
 
 #include <math.h>
 #include <stddef.h>
-#include <string.h>
 
 #include "driver.h"
 
@@ -354,16 +353,25 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     t->j_l = e->end_s_m > 0.0 ? e->end_s_m : s;
 }
 
-/* Two maneuvers whose path and speed profile are the same bits (KLS is often
- * KLA's trajectory, STOP KLD's) have the same SM1 terms. */
+/* Equal values (a -0 against a +0 gives the same terms: they enter them
+ * squared or added to a nonzero speed; the outputs are finite). */
+static int same_values(const double *a, const double *b, int n)
+{
+    for (int i = 0; i < n; i++) {
+        if (a[i] != b[i]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Two maneuvers with the same path and speed profile (KLS is often KLA's
+ * trajectory, STOP KLD's) have the same SM1 terms. */
 static int same_terms_input(const cormp_eval_t *a, const cormp_eval_t *b)
 {
-    return a->target_lane_rel == b->target_lane_rel &&
-           memcmp(a->ctrl_x_m, b->ctrl_x_m, sizeof a->ctrl_x_m) == 0 &&
-           memcmp(a->ctrl_y_m, b->ctrl_y_m, sizeof a->ctrl_y_m) == 0 &&
-           memcmp(&a->accel_mps2, &b->accel_mps2, sizeof a->accel_mps2) == 0 &&
-           memcmp(&a->target_speed_mps, &b->target_speed_mps, sizeof a->target_speed_mps) == 0 &&
-           memcmp(&a->end_s_m, &b->end_s_m, sizeof a->end_s_m) == 0;
+    return a->target_lane_rel == b->target_lane_rel && same_values(a->ctrl_x_m, b->ctrl_x_m, CORMP_BEZIER_POINTS) &&
+           same_values(a->ctrl_y_m, b->ctrl_y_m, CORMP_BEZIER_POINTS) && a->accel_mps2 == b->accel_mps2 &&
+           a->target_speed_mps == b->target_speed_mps && a->end_s_m == b->end_s_m;
 }
 
 /* The order in which ties are broken: no lateral move first. */
