@@ -250,6 +250,16 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
     }
 }
 
+/* Unit tangent (tx, ty) of the path at s, from its table's segment there. */
+static void path_tangent(const path_t *pa, double s, double *tx, double *ty)
+{
+    double f = s * pa->inv_ds;
+    int j = (int)cormp_clamp(floor(f), 0.0, (double)(PATH_TAB - 1));
+    double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
+    *tx = 1.0 / sqrt(1.0 + sl * sl);
+    *ty = sl * *tx;
+}
+
 /* Lateral clearance at sample k across the ego's direction of travel there
  * (the path's tangent), between the ego's footprint (aligned with it) and
  * the object's, both projected on the path's normal; the object's with
@@ -260,19 +270,10 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
  * two cars parallel in adjacent lanes, one a few metres behind the other,
  * overlap in y although they are a lane apart. Both footprints lie within
  * their projections on any axis, so a clearance on this axis is one the
- * footprints have. */
-static void path_tangent(const path_t *pa, double s, double *tx, double *ty)
-{
-    double f = s * pa->inv_ds;
-    int j = (int)cormp_clamp(floor(f), 0.0, (double)(PATH_TAB - 1));
-    double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
-    *tx = 1.0 / sqrt(1.0 + sl * sl);
-    *ty = sl * *tx;
-}
-
-/* (tx, ty): path_tangent() at the ego's s at sample k, the same for every
- * object: the caller computes it once per sample. Returns the larger of
- * this clearance and latc_ax, the clearance along the ego frame's y. */
+ * footprints have. (tx, ty): path_tangent() at the ego's s at sample k, the
+ * same for every object (the caller computes it once per sample). Returns
+ * the larger of this clearance and latc_ax, the clearance along the ego
+ * frame's y. */
 static double normal_clearance(const cormp_pred_t *pr, const cormp_traj_t *tr, int n, int k, double tx, double ty,
                                double hw_e, double lon_m, double latc_ax)
 {
@@ -994,6 +995,27 @@ static inline double follower_reach(double d_max, double safety, double unc_max,
     return cormp_min(safety * d_max * (1.0 + 1e-9) + unc_max + 1e-9, far);
 }
 
+/* An object's reach ahead and behind (d_*, c_*: its RSS distance and
+ * closing speed against the ego's fastest and slowest speed) from the
+ * safety, TTC and gap found so far, never above *thr_a, *thr_b (first the
+ * bounds without them, far_*). Ahead, a clearance not below the min gap
+ * cannot lower it either; against a follower no overlap, TTC or gap is
+ * taken: only a clearance below safety * d (plus the uncertainty) matters. */
+static void object_reach(const cormp_params_t *p, int follower, double d_a, double c_a, double d_b, double c_b,
+                         double safety, double ttc_min, double gap_min, double unc_max, double far_ahead,
+                         double far_behind, double *thr_a, double *thr_b)
+{
+    double a = cormp_min(*thr_a, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max, far_ahead),
+                                           gap_min));
+    double b = cormp_min(*thr_b, reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind));
+    if (follower) {
+        a = follower_reach(d_a, safety, unc_max, a);
+        b = follower_reach(d_b, safety, unc_max, b);
+    }
+    *thr_a = a;
+    *thr_b = b;
+}
+
 /* One pass over the predicted objects: collision, TTC, min gap and the
  * safety resource (evaluation.c documents its formula). Objects whose whole
  * sweep stays laterally clear of the ego's sweep by more than the largest
@@ -1121,16 +1143,9 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
          * clearance not below the min gap cannot lower it either. */
         const double d_a = cormp_max(rr_hi - rf_obj, 0.0), d_b = cormp_max(rr_obj - rf_lo, 0.0);
         const double c_a = v_hi - pr->vx, c_b = pr->vx - v_lo;
-        double thr_a = cormp_min(far_ahead, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
-                                                         far_ahead),
-                                                gap_min));
-        double thr_b = reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind);
-        if (pr->follower) {
-            /* no overlap, TTC or gap is taken against a follower: only a
-             * clearance below safety * d (plus the uncertainty) can matter */
-            thr_a = follower_reach(d_a, safety, unc_max, thr_a);
-            thr_b = follower_reach(d_b, safety, unc_max, thr_b);
-        }
+        double thr_a = far_ahead, thr_b = far_behind;
+        object_reach(p, pr->follower, d_a, c_a, d_b, c_b, safety, ttc_min, gap_min, unc_max, far_ahead, far_behind,
+                     &thr_a, &thr_b);
         /* whole object out of reach along x over the horizon */
         if (pr->xmin - tr->s[n - 1] - pr->hx - hx_e > thr_a || 0.0 - pr->xmax - pr->hx - hx_e > thr_b) {
             continue;
@@ -1286,14 +1301,8 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                 safety0 = safety;
                 ttc0 = ttc_min;
                 gap0 = gap_min;
-                thr_a = cormp_min(thr_a, cormp_max(reach_of(d_a, c_a, safety, ttc_min, p->inflate_lon_m, unc_max,
-                                                            far_ahead),
-                                                   gap_min));
-                thr_b = cormp_min(thr_b, reach_of(d_b, c_b, safety, ttc_min, p->inflate_lon_m, unc_max, far_behind));
-                if (pr->follower) {
-                    thr_a = follower_reach(d_a, safety, unc_max, thr_a);
-                    thr_b = follower_reach(d_b, safety, unc_max, thr_b);
-                }
+                object_reach(p, pr->follower, d_a, c_a, d_b, c_b, safety, ttc_min, gap_min, unc_max, far_ahead,
+                             far_behind, &thr_a, &thr_b);
                 far_max = cormp_max(thr_a, thr_b) + 1e-6;
             }
         }
@@ -1370,6 +1379,9 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
 {
     int target = target_of(sc, w, m);
     int rej = CORMP_REJ_NONE, n = (int)sc->n_samples;
+    /* a lane change the platform will not abort, not yet begun: CUT_IN and
+     * the longer NO_LANE reach apply */
+    const int no_abort_start = is_lateral(m) && p->lc_abortable == 0.0 && (lat == NULL || lat->committed != m);
     cormp_traj_t *tr = &sc->traj[m];
     cormp_eval_t *ev = &evals[m];
 
@@ -1431,8 +1443,7 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
             }
         }
     }
-    rej = rule_lane(p, w, sc, m, target, tr,
-                    is_lateral(m) && p->lc_abortable == 0.0 && (lat == NULL || lat->committed != m));
+    rej = rule_lane(p, w, sc, m, target, tr, no_abort_start);
     if (rej == CORMP_REJ_NONE && is_lateral(m)) {
         rej = rule_lateral(w, sc, m, target, lat);
     }
@@ -1451,7 +1462,7 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
     if (rej == CORMP_REJ_NONE) {
         rej = rule_objects(p, w, sc, m, tr, ev);
     }
-    if (rej == CORMP_REJ_NONE && is_lateral(m) && p->lc_abortable == 0.0 && (lat == NULL || lat->committed != m)) {
+    if (rej == CORMP_REJ_NONE && no_abort_start) {
         rej = rule_cut_in(p, w, sc, tr);
     }
     ev->reject = (uint8_t)rej;
