@@ -1208,6 +1208,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         k = -1;
         while (k < n - 1) { /* a while loop: the skip below moves k on */
             double dx, lonc, unc, ulat, lat_m, latc_ax, latc, lat_meet, mu_lat;
+            int meet;
             k++;
             dx = pr->x[k] - tr->s[k];
             lonc = fabs(dx) - pr->hx - hx_e;
@@ -1226,20 +1227,9 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             lat_m = cormp_min(p->inflate_lat_m + ulat, lat_cap);
             latc_ax = fabs(pr->y[k] - tr->y[k]) - pr->hy - hy_e;
             latc = latc_ax;
-            /* A keep-lane path with a constant table (tangent (1, 0) at every
-             * sample) projects the object at least as wide as its box's hy
-             * (lon_m >= 0, the same products) and the ego as hy_e: the
-             * normal clearance cannot exceed latc_ax, no need to compute it. */
-            if (latc_ax < lat_need + ulat && !(flat_path && !is_lateral(m))) {
-                if (!tan_ok[k]) {
-                    path_tangent(&path, tr->s[k], &tan_x[k], &tan_y[k]);
-                    tan_ok[k] = 1;
-                }
-                latc = normal_clearance(pr, tr, n, k, tan_x[k], tan_y[k], 0.5 * w->ego.width_m, p->inflate_lon_m + unc,
-                                        latc_ax);
-            }
-            lat_meet = latc;
-            if (dx > 0.0 && curved && latc_ax - path.range < lat_need + ulat) {
+            lat_meet = latc_ax;
+            meet = dx > 0.0 && curved && latc_ax - path.range < lat_need + ulat;
+            if (meet) {
                 /* lateral clearance where the ego's path reaches the object: a
                  * lane change that will have left the lane by then is clear */
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
@@ -1247,6 +1237,30 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             }
             /* x >= s > 0 gives x / s >= 1: the clamp's 1 without the division */
             mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0 : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+            /* The clearance across the path can only raise latc above
+             * latc_ax, and lat_meet with it where no meeting point was
+             * taken. It is needed only where that can change something:
+             * latc_ax within the collision margin, or, without a meeting
+             * point, a mu_lat below the safety found so far; else every test
+             * below comes out the same with latc_ax. A keep-lane path with a
+             * constant table (tangent (1, 0) at every sample) projects the
+             * object at least as wide as its box's hy (lon_m >= 0, the same
+             * products) and the ego as hy_e: the normal clearance cannot
+             * exceed latc_ax there, no need to compute it. */
+            if (latc_ax < lat_need + ulat && !(flat_path && !is_lateral(m)) &&
+                (latc_ax < lat_m || (!meet && mu_lat < safety))) {
+                if (!tan_ok[k]) {
+                    path_tangent(&path, tr->s[k], &tan_x[k], &tan_y[k]);
+                    tan_ok[k] = 1;
+                }
+                latc = normal_clearance(pr, tr, n, k, tan_x[k], tan_y[k], 0.5 * w->ego.width_m, p->inflate_lon_m + unc,
+                                        latc_ax);
+                if (!meet) {
+                    lat_meet = latc;
+                    mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0
+                                                              : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+                }
+            }
             if (mu_lat >= safety && latc >= lat_m) {
                 continue; /* laterally clear: no overlap, no TTC, no gap, cannot lower the safety */
             }
