@@ -250,14 +250,30 @@ static void lead_bounds(const cormp_params_t *p, const cormp_scene_t *sc, const 
     }
 }
 
-/* Unit tangent (tx, ty) of the path at s, from its table's segment there. */
-static void path_tangent(const path_t *pa, double s, double *tx, double *ty)
+/* Index of the path table's segment that holds s: floor(s * inv_ds)
+ * within 0 .. PATH_TAB - 1 (truncation is floor for the positive values
+ * that reach it; no call into libm). */
+static int path_segment(const path_t *pa, double s)
 {
     double f = s * pa->inv_ds;
-    int j = (int)cormp_clamp(floor(f), 0.0, (double)(PATH_TAB - 1));
-    double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
-    *tx = 1.0 / sqrt(1.0 + sl * sl);
-    *ty = sl * *tx;
+    if (f <= 0.0) {
+        return 0;
+    }
+    if (f >= (double)(PATH_TAB - 1)) {
+        return PATH_TAB - 1;
+    }
+    return (int)f;
+}
+
+/* Unit tangent (tx[j], ty[j]) of each of the path table's segments. */
+static void path_tangents(const path_t *pa, double tx[PATH_TAB], double ty[PATH_TAB])
+{
+    int j;
+    for (j = 0; j < PATH_TAB; j++) { /* independent segments: vectorised */
+        double sl = (pa->tab[j + 1] - pa->tab[j]) * pa->inv_ds;
+        tx[j] = 1.0 / sqrt(1.0 + sl * sl);
+        ty[j] = sl * tx[j];
+    }
 }
 
 /* Lateral clearance at sample k across the ego's direction of travel there
@@ -270,10 +286,10 @@ static void path_tangent(const path_t *pa, double s, double *tx, double *ty)
  * two cars parallel in adjacent lanes, one a few metres behind the other,
  * overlap in y although they are a lane apart. Both footprints lie within
  * their projections on any axis, so a clearance on this axis is one the
- * footprints have. (tx, ty): path_tangent() at the ego's s at sample k, the
- * same for every object (the caller computes it once per sample). Returns
- * the larger of this clearance and latc_ax, the clearance along the ego
- * frame's y. */
+ * footprints have. (tx, ty): the tangent of the path table's segment that
+ * holds the ego's s at sample k, the same for every object (the caller
+ * computes the segments' tangents once). Returns the larger of this
+ * clearance and latc_ax, the clearance along the ego frame's y. */
 static double normal_clearance(const cormp_pred_t *pr, const cormp_traj_t *tr, int n, int k, double tx, double ty,
                                double hw_e, double lon_m, double latc_ax)
 {
@@ -1053,10 +1069,9 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     memcpy(path.tab, tr->ytab, sizeof path.tab);
     double tlo = path.tab[0], thi = path.tab[0];
     int flat_path;
-    /* the path's tangent per sample, for normal_clearance(), when first needed */
-    double tan_x[CORMP_MAX_SAMPLES], tan_y[CORMP_MAX_SAMPLES];
-    uint8_t tan_ok[CORMP_MAX_SAMPLES];
-    memset(tan_ok, 0, sizeof tan_ok);
+    /* the path's tangent per table segment, for normal_clearance(), when first needed */
+    double seg_tx[PATH_TAB], seg_ty[PATH_TAB];
+    int seg_ok = 0;
     {
         /* a path that stays within 5 cm laterally: the meeting point is
          * where the ego is now, no table lookup needed */
@@ -1249,12 +1264,13 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
              * exceed latc_ax there, no need to compute it. */
             if (latc_ax < lat_need + ulat && !(flat_path && !is_lateral(m)) &&
                 (latc_ax < lat_m || (!meet && mu_lat < safety))) {
-                if (!tan_ok[k]) {
-                    path_tangent(&path, tr->s[k], &tan_x[k], &tan_y[k]);
-                    tan_ok[k] = 1;
+                int seg = path_segment(&path, tr->s[k]);
+                if (!seg_ok) {
+                    path_tangents(&path, seg_tx, seg_ty);
+                    seg_ok = 1;
                 }
-                latc = normal_clearance(pr, tr, n, k, tan_x[k], tan_y[k], 0.5 * w->ego.width_m, p->inflate_lon_m + unc,
-                                        latc_ax);
+                latc = normal_clearance(pr, tr, n, k, seg_tx[seg], seg_ty[seg], 0.5 * w->ego.width_m,
+                                        p->inflate_lon_m + unc, latc_ax);
                 if (!meet) {
                     lat_meet = latc;
                     mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0
