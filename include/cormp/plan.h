@@ -161,6 +161,7 @@ typedef struct {
     double slope_lane;            /* the same across the lanes (the move relative to the origin lane) */
     double path_smax_m;           /* extent of the path table used for meeting points */
     double ytab[CORMP_PATH_TAB + 1]; /* path y at s = j * path_smax_m / CORMP_PATH_TAB */
+    double ytab_lo, ytab_hi;      /* the smallest and largest ytab[j] */
     int8_t target_lane;           /* world.lane index the maneuver drives to */
     uint8_t dyn_fail;             /* the profile could not meet its goal within the hard bounds */
     int16_t col_k;                /* first sample of an overlap (rule COLLISION), -1 none */
@@ -189,7 +190,7 @@ typedef struct {
     uint8_t est_curved;
     uint8_t est_nc;
     uint8_t est_idx[CORMP_MAX_OBJECTS];
-    double est_d, est_smax, est_range, est_hx_max;
+    double est_d, est_smax, est_range, est_hx_max, est_lo, est_hi;
     double est_tab[CORMP_PATH_TAB + 1];
     double est_y[CORMP_MAX_SAMPLES];
     /* lateral "in the way" test of lead candidate c (est_idx order) at sample

@@ -93,6 +93,7 @@ typedef struct {
     double s_max, inv_ds;
     double tab[PATH_TAB + 1]; /* y at s = j * s_max / PATH_TAB */
     int curved;               /* the tabulated y varies by more than 5 cm */
+    double lo, hi;            /* the smallest and largest tabulated y */
     double range;             /* max |y(s) - y(0)| over the table */
     double lead_hx_max;       /* largest half length among the lead candidates */
     uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
@@ -173,6 +174,8 @@ static void path_table(path_t *pa, double s_max)
         lo = cormp_min(lo, pa->tab[j]);
         hi = cormp_max(hi, pa->tab[j]);
     }
+    pa->lo = lo;
+    pa->hi = hi;
     pa->curved = hi - lo > 0.05;
     pa->range = cormp_max(hi - pa->tab[0], pa->tab[0] - lo);
 }
@@ -616,6 +619,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         memcpy(path.tab, sc->est_tab, sizeof path.tab);
         path.curved = sc->est_curved;
         path.range = sc->est_range;
+        path.lo = sc->est_lo;
+        path.hi = sc->est_hi;
         memcpy(tr->y, sc->est_y, (size_t)n * sizeof tr->y[0]);
         nc = sc->est_nc;
         memcpy(idx, sc->est_idx, (size_t)nc);
@@ -638,6 +643,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             memcpy(sc->est_tab, path.tab, sizeof path.tab);
             sc->est_curved = (uint8_t)path.curved;
             sc->est_range = path.range;
+            sc->est_lo = path.lo;
+            sc->est_hi = path.hi;
             memcpy(sc->est_y, tr->y, (size_t)n * sizeof tr->y[0]);
             sc->est_nc = (uint8_t)nc;
             memcpy(sc->est_idx, idx, (size_t)nc);
@@ -749,6 +756,8 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
             path_table(&path, smax); /* the estimate's table is exact when D did not change */
         }
         memcpy(tr->ytab, path.tab, sizeof tr->ytab);
+        tr->ytab_lo = path.lo;
+        tr->ytab_hi = path.hi;
         /* samples from the table: linear interpolation between 33 points is
          * within about 1 cm of the cubic for a lane change (h^2 y'' / 8) */
         for (k = 0; k < n; k++) {
@@ -1067,7 +1076,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     path.s_max = tr->path_smax_m;
     path.inv_ds = (double)PATH_TAB / path.s_max;
     memcpy(path.tab, tr->ytab, sizeof path.tab);
-    double tlo = path.tab[0], thi = path.tab[0];
+    const double tlo = tr->ytab_lo, thi = tr->ytab_hi; /* path_table()'s bounds of this table */
     int flat_path;
     /* the path's tangent per table segment, for normal_clearance(), when first needed */
     double seg_tx[PATH_TAB], seg_ty[PATH_TAB];
@@ -1075,10 +1084,6 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     {
         /* a path that stays within 5 cm laterally: the meeting point is
          * where the ego is now, no table lookup needed */
-        for (k = 1; k <= PATH_TAB; k++) {
-            tlo = cormp_min(tlo, path.tab[k]);
-            thi = cormp_max(thi, path.tab[k]);
-        }
         curved = thi - tlo > 0.05;
         flat_path = thi == tlo;
         path.curved = curved;
