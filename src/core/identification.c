@@ -406,95 +406,165 @@ typedef struct {
     int target_free;  /* lane change target has no lead */
 } prof_t;
 
+/* One profile being integrated: its constants in the struct (the stores
+ * into tr could alias the parameters for the compiler, which would reload
+ * them at every sample) and its state from sample to sample. */
+typedef struct {
+    cormp_traj_t *tr;
+    const path_t *path;
+    const uint8_t *idx;
+    int nc, m, kld_follow, target_free, lateral, same;
+    double dt, acc, dec, a_min, a_max, j_lo, j_hi, cap, kld_vl, b_stop;
+    double s, v, a_prev, amax_abs;
+} integ_t;
+
+static void integ_init(integ_t *it, const cormp_params_t *p, const cormp_world_t *w, cormp_traj_t *tr,
+                       const prof_t *pf, const path_t *path, const uint8_t *idx, int nc)
+{
+    it->tr = tr;
+    it->path = path;
+    it->idx = idx;
+    it->nc = nc;
+    it->m = pf->m;
+    it->kld_follow = pf->kld_follow;
+    it->target_free = pf->target_free;
+    it->lateral = is_lateral(pf->m);
+    it->same = pf->m == CORMP_M_KLA;
+    it->dt = p->dt_s;
+    it->acc = p->accel_mps2;
+    it->dec = p->decel_mps2;
+    it->a_min = p->a_min_mps2;
+    it->a_max = p->a_max_mps2;
+    it->j_lo = p->jerk_min_mps3 * p->dt_s;
+    it->j_hi = p->jerk_max_mps3 * p->dt_s;
+    it->cap = pf->cap;
+    it->kld_vl = pf->kld_vl;
+    it->b_stop = pf->b_stop;
+    it->s = 0.0;
+    it->v = w->ego.speed_mps;
+    it->a_prev = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
+    it->amax_abs = 0.0;
+}
+
+/* Sample k of the profile (k < n - 1): its target acceleration, the lead's
+ * law, the jerk and acceleration bounds, and the step to sample k + 1. */
+CORMP_ALWAYS_INLINE void integ_step(const cormp_params_t *p, const cormp_scene_t *sc, integ_t *it, int k)
+{
+    cormp_traj_t *tr = it->tr;
+    const double dt = it->dt, v = it->v, a_prev = it->a_prev;
+    double at, a, gap = 0.0, vl = 0.0;
+    int lead;
+    tr->s[k] = it->s;
+    tr->v[k] = v;
+    lead = lead_at(sc, tr, it->path, it->lateral, it->idx, it->nc, k, it->s, &gap, &vl);
+    switch (it->m) {
+    case CORMP_M_KLA:
+        at = cormp_max(cormp_min(it->acc, CORMP_SPEED_GAIN * (it->cap - v)), -it->dec);
+        break;
+    case CORMP_M_KLS:
+        at = 0.0;
+        break;
+    case CORMP_M_KLD:
+        if (it->kld_follow) {
+            if (v > it->kld_vl && lead) {
+                double dd = gap - (p->time_gap_s * v + p->standstill_gap_m);
+                double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -it->a_min;
+                at = -cormp_clamp(b, it->dec, -it->a_min);
+            } else {
+                at = 0.0;
+            }
+        } else {
+            at = -it->dec;
+        }
+        break;
+    case CORMP_M_STOP:
+        at = -it->b_stop;
+        break;
+    default: /* lane changes */
+        at = it->target_free ? cormp_min(it->acc, CORMP_SPEED_GAIN * (it->cap - v))
+                             : cormp_min(0.0, CORMP_SPEED_GAIN * (it->cap - v));
+        at = cormp_max(at, -it->dec);
+        break;
+    }
+    if (lead) {
+        double fa = follow_accel(p, v, gap, vl);
+        /* KLS (target 0) takes the same acceleration when KLA's target is 0
+         * or the lead's law is below both: min() returns that operand */
+        it->same = it->same && (at == 0.0 || fa <= cormp_min(at, 0.0));
+        at = cormp_min(at, fa);
+    } else {
+        it->same = it->same && at == 0.0;
+    }
+    at = cormp_clamp(at, it->a_min, it->a_max);
+    if (v <= 0.0 && at <= 0.0) {
+        a = 0.0; /* holding at standstill */
+    } else {
+        a = a_prev + cormp_clamp(at - a_prev, it->j_lo, it->j_hi);
+    }
+    if (v + a * dt < 0.0) {
+        double ts = -v / a;
+        it->s += 0.5 * v * ts;
+        it->v = 0.0;
+    } else {
+        it->s += v * dt + 0.5 * a * dt * dt;
+        it->v = v + a * dt;
+    }
+    tr->a[k] = a;
+    it->amax_abs = cormp_max(it->amax_abs, fabs(a));
+    it->a_prev = (it->v <= 0.0 && a < 0.0) ? 0.0 : a;
+}
+
+/* The last sample, the peak and KLS's flag; returns the stopping position
+ * of the centre (s at standstill, or s_N + v_N^2 / 2b for STOP). */
+static double integ_finish(integ_t *it, int n, int *kls_same)
+{
+    cormp_traj_t *tr = it->tr;
+    tr->s[n - 1] = it->s;
+    tr->v[n - 1] = it->v;
+    tr->a[n - 1] = it->a_prev;
+    tr->a_lon_peak_mps2 = it->amax_abs;
+    if (kls_same != NULL) {
+        *kls_same = it->same;
+    }
+    if (it->m == CORMP_M_STOP && tr->v[n - 1] > 0.0 && it->b_stop > 0.0) {
+        return tr->s[n - 1] + tr->v[n - 1] * tr->v[n - 1] / (2.0 * it->b_stop);
+    }
+    return tr->s[n - 1];
+}
+
 /* Integrate the profile of one maneuver; returns the stopping position of
  * the centre (s at standstill, or s_N + v_N^2 / 2b for STOP). */
 static double integrate(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, cormp_traj_t *tr,
                         int n, const prof_t *pf, const path_t *path, const uint8_t *idx, int nc, int *kls_same)
 {
-    int same = pf->m == CORMP_M_KLA;
-    double dt = p->dt_s, a_prev = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
-    /* the parameters in locals: the stores into tr below could alias them
-     * for the compiler, which would reload them at every sample */
-    const double acc = p->accel_mps2, dec = p->decel_mps2, a_min = p->a_min_mps2, a_max = p->a_max_mps2;
-    const double j_lo = p->jerk_min_mps3 * dt, j_hi = p->jerk_max_mps3 * dt;
-    const double cap = pf->cap, kld_vl = pf->kld_vl, b_stop = pf->b_stop;
-    const int m = pf->m, kld_follow = pf->kld_follow, target_free = pf->target_free;
-    double s = 0.0, v = w->ego.speed_mps, amax_abs = 0.0;
-    int k, lateral = is_lateral(pf->m);
-    for (k = 0; k < n; k++) {
-        double at, a, gap = 0.0, vl = 0.0;
-        int lead;
-        tr->s[k] = s;
-        tr->v[k] = v;
-        if (k == n - 1) {
-            tr->a[k] = a_prev;
-            break;
-        }
-        lead = lead_at(sc, tr, path, lateral, idx, nc, k, s, &gap, &vl);
-        switch (m) {
-        case CORMP_M_KLA:
-            at = cormp_max(cormp_min(acc, CORMP_SPEED_GAIN * (cap - v)), -dec);
-            break;
-        case CORMP_M_KLS:
-            at = 0.0;
-            break;
-        case CORMP_M_KLD:
-            if (kld_follow) {
-                if (v > kld_vl && lead) {
-                    double dd = gap - (p->time_gap_s * v + p->standstill_gap_m);
-                    double b = dd > 0.05 ? (v - vl) * (v - vl) / (2.0 * dd) : -a_min;
-                    at = -cormp_clamp(b, dec, -a_min);
-                } else {
-                    at = 0.0;
-                }
-            } else {
-                at = -dec;
-            }
-            break;
-        case CORMP_M_STOP:
-            at = -b_stop;
-            break;
-        default: /* lane changes */
-            at = target_free ? cormp_min(acc, CORMP_SPEED_GAIN * (cap - v))
-                                 : cormp_min(0.0, CORMP_SPEED_GAIN * (cap - v));
-            at = cormp_max(at, -dec);
-            break;
-        }
-        if (lead) {
-            double fa = follow_accel(p, v, gap, vl);
-            /* KLS (target 0) takes the same acceleration when KLA's target is 0
-             * or the lead's law is below both: min() returns that operand */
-            same = same && (at == 0.0 || fa <= cormp_min(at, 0.0));
-            at = cormp_min(at, fa);
-        } else {
-            same = same && at == 0.0;
-        }
-        at = cormp_clamp(at, a_min, a_max);
-        if (v <= 0.0 && at <= 0.0) {
-            a = 0.0; /* holding at standstill */
-        } else {
-            a = a_prev + cormp_clamp(at - a_prev, j_lo, j_hi);
-        }
-        if (v + a * dt < 0.0) {
-            double ts = -v / a;
-            s += 0.5 * v * ts;
-            v = 0.0;
-        } else {
-            s += v * dt + 0.5 * a * dt * dt;
-            v += a * dt;
-        }
-        tr->a[k] = a;
-        amax_abs = cormp_max(amax_abs, fabs(a));
-        a_prev = (v <= 0.0 && a < 0.0) ? 0.0 : a;
+    integ_t it;
+    int k;
+    integ_init(&it, p, w, tr, pf, path, idx, nc);
+    for (k = 0; k < n - 1; k++) {
+        integ_step(p, sc, &it, k);
     }
-    tr->a_lon_peak_mps2 = amax_abs;
-    if (kls_same != NULL) {
-        *kls_same = same;
+    return integ_finish(&it, n, kls_same);
+}
+
+/* Two profiles integrated side by side, sample by sample: each is the
+ * same arithmetic as integrate()'s, but the two chains of dependent
+ * operations (a sample's step needs the one before) are independent of
+ * each other, so the processor runs them in parallel. */
+static void integrate2(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, int n,
+                       cormp_traj_t *tr_a, const prof_t *pf_a, const path_t *path_a, const uint8_t *idx_a, int nc_a,
+                       int *kls_same_a, cormp_traj_t *tr_b, const prof_t *pf_b, const path_t *path_b,
+                       const uint8_t *idx_b, int nc_b)
+{
+    integ_t ia, ib;
+    int k;
+    integ_init(&ia, p, w, tr_a, pf_a, path_a, idx_a, nc_a);
+    integ_init(&ib, p, w, tr_b, pf_b, path_b, idx_b, nc_b);
+    for (k = 0; k < n - 1; k++) {
+        integ_step(p, sc, &ia, k);
+        integ_step(p, sc, &ib, k);
     }
-    if (pf->m == CORMP_M_STOP && tr->v[n - 1] > 0.0 && pf->b_stop > 0.0) {
-        return tr->s[n - 1] + tr->v[n - 1] * tr->v[n - 1] / (2.0 * pf->b_stop);
-    }
-    return tr->s[n - 1];
+    (void)integ_finish(&ia, n, kls_same_a);
+    (void)integ_finish(&ib, n, NULL);
 }
 
 /* Nearest stop point for the front bumper (ego frame x), CORMP_FAR if none. */
@@ -577,138 +647,156 @@ static int lane_at_in(const cormp_world_t *w, const uint8_t cand[CORMP_MAX_LANES
     return best;
 }
 
-int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
-                           int target_lane, double t_lat_s)
-{
-    cormp_traj_t *tr = &sc->traj[m];
-    int n = (int)sc->n_samples, k, nc;
-    uint8_t idx[CORMP_MAX_OBJECTS];
-    double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
+/* A trajectory being built, from build_begin() to build_end(): the
+ * profile's settings, the first path estimate and the lead candidates on
+ * it. */
+typedef struct {
     prof_t pf;
     path_t path;
-    double v0 = w->ego.speed_mps, T = (double)(n - 1) * p->dt_s, D;
+    int nc;
+    uint8_t idx[CORMP_MAX_OBJECTS];
+    double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
+} build_t;
+
+/* The first path estimate, its lead candidates and the profile's settings. */
+static void build_begin(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, int target_lane,
+                        double t_lat_s, build_t *b)
+{
+    cormp_traj_t *tr = &sc->traj[m];
+    int n = (int)sc->n_samples, k;
+    double v0 = w->ego.speed_mps, T = (double)(n - 1) * p->dt_s;
     const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
     const cormp_lane_t *lt = &w->lane[target_lane];
     double hx_e = 0.5 * w->ego.length_m;
 
-    memset(&pf, 0, sizeof pf);
-    memset(&path, 0, sizeof path);
+    memset(&b->pf, 0, sizeof b->pf);
+    memset(&b->path, 0, sizeof b->path);
     tr->target_lane = (int8_t)target_lane;
     tr->dyn_fail = 0;
-    pf.m = m;
-    pf.cap = cormp_min(l0->speed_limit_mps, lt->speed_limit_mps);
+    b->pf.m = m;
+    b->pf.cap = cormp_min(l0->speed_limit_mps, lt->speed_limit_mps);
 
     /* First path estimate from the present speed, to find the leads. */
-    path.l0 = l0;
-    path.lt = lt;
-    path.off0 = -cormp_lane_y(l0, 0.0);
-    path.m0 = sc->m0;
-    path.D = cormp_max(1.0, v0 * t_lat_s);
-    path.u = sc->u;
-    path.hx_e = hx_e;
-    path.hw_e = 0.5 * w->ego.width_m;
-    path.inflate_lon = p->inflate_lon_m;
-    path.inflate_lat = p->inflate_lat_m;
+    b->path.l0 = l0;
+    b->path.lt = lt;
+    b->path.off0 = -cormp_lane_y(l0, 0.0);
+    b->path.m0 = sc->m0;
+    b->path.D = cormp_max(1.0, v0 * t_lat_s);
+    b->path.u = sc->u;
+    b->path.hx_e = hx_e;
+    b->path.hw_e = 0.5 * w->ego.width_m;
+    b->path.inflate_lon = p->inflate_lon_m;
+    b->path.inflate_lat = p->inflate_lat_m;
     for (k = 0; k < n; k++) {
         tr->s[k] = v0 * (double)k * p->dt_s;
     }
-    if (target_lane == sc->ego_lane && sc->est_valid && sc->est_d == path.D) {
+    if (target_lane == sc->ego_lane && sc->est_valid && sc->est_d == b->path.D) {
         /* the keep-lane estimate does not depend on the maneuver */
-        path.s_max = sc->est_smax;
-        path.inv_ds = (double)PATH_TAB / path.s_max;
-        memcpy(path.tab, sc->est_tab, sizeof path.tab);
-        path.curved = sc->est_curved;
-        path.range = sc->est_range;
-        path.lo = sc->est_lo;
-        path.hi = sc->est_hi;
+        b->path.s_max = sc->est_smax;
+        b->path.inv_ds = (double)PATH_TAB / b->path.s_max;
+        memcpy(b->path.tab, sc->est_tab, sizeof b->path.tab);
+        b->path.curved = sc->est_curved;
+        b->path.range = sc->est_range;
+        b->path.lo = sc->est_lo;
+        b->path.hi = sc->est_hi;
         memcpy(tr->y, sc->est_y, (size_t)n * sizeof tr->y[0]);
-        nc = sc->est_nc;
-        memcpy(idx, sc->est_idx, (size_t)nc);
-        path.lead_hx_max = sc->est_hx_max;
-        path.memo = sc->est_lead_memo;
-        path.sx0 = sc->est_sx0;
-        path.sd = sc->est_sd;
+        b->nc = sc->est_nc;
+        memcpy(b->idx, sc->est_idx, (size_t)b->nc);
+        b->path.lead_hx_max = sc->est_hx_max;
+        b->path.memo = sc->est_lead_memo;
+        b->path.sx0 = sc->est_sx0;
+        b->path.sd = sc->est_sd;
     } else {
-        path_table(&path, cormp_max(path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
+        path_table(&b->path, cormp_max(b->path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
         for (k = 0; k < n; k++) {
-            tr->y[k] = path_y_fast(&path, tr->s[k]); /* estimate: the table is close enough */
+            tr->y[k] = path_y_fast(&b->path, tr->s[k]); /* estimate: the table is close enough */
         }
-        nc = lead_candidates(p, w, sc, tr, n, idx, &path.lead_hx_max);
-        lead_bounds(p, sc, idx, nc, n, sx0, sd);
-        path.sx0 = sx0;
-        path.sd = sd;
+        b->nc = lead_candidates(p, w, sc, tr, n, b->idx, &b->path.lead_hx_max);
+        lead_bounds(p, sc, b->idx, b->nc, n, b->sx0, b->sd);
+        b->path.sx0 = b->sx0;
+        b->path.sd = b->sd;
         if (target_lane == sc->ego_lane) {
-            sc->est_d = path.D;
-            sc->est_smax = path.s_max;
-            memcpy(sc->est_tab, path.tab, sizeof path.tab);
-            sc->est_curved = (uint8_t)path.curved;
-            sc->est_range = path.range;
-            sc->est_lo = path.lo;
-            sc->est_hi = path.hi;
+            sc->est_d = b->path.D;
+            sc->est_smax = b->path.s_max;
+            memcpy(sc->est_tab, b->path.tab, sizeof b->path.tab);
+            sc->est_curved = (uint8_t)b->path.curved;
+            sc->est_range = b->path.range;
+            sc->est_lo = b->path.lo;
+            sc->est_hi = b->path.hi;
             memcpy(sc->est_y, tr->y, (size_t)n * sizeof tr->y[0]);
-            sc->est_nc = (uint8_t)nc;
-            memcpy(sc->est_idx, idx, (size_t)nc);
-            sc->est_hx_max = path.lead_hx_max;
-            memset(sc->est_lead_memo, 0, (size_t)nc * sizeof sc->est_lead_memo[0]);
-            path.memo = sc->est_lead_memo;
-            memcpy(sc->est_sx0, sx0, (size_t)nc * sizeof sx0[0]);
-            memcpy(sc->est_sd, sd, (size_t)nc * sizeof sd[0]);
+            sc->est_nc = (uint8_t)b->nc;
+            memcpy(sc->est_idx, b->idx, (size_t)b->nc);
+            sc->est_hx_max = b->path.lead_hx_max;
+            memset(sc->est_lead_memo, 0, (size_t)b->nc * sizeof sc->est_lead_memo[0]);
+            b->path.memo = sc->est_lead_memo;
+            memcpy(sc->est_sx0, b->sx0, (size_t)b->nc * sizeof b->sx0[0]);
+            memcpy(sc->est_sd, b->sd, (size_t)b->nc * sizeof b->sd[0]);
             sc->est_valid = 1;
         }
     }
 
     if (m == CORMP_M_KLD) {
         double gap = 0.0, vl = 0.0;
-        if (lead_at(sc, tr, &path, 0, idx, nc, 0, 0.0, &gap, &vl) && vl < v0) {
-            pf.kld_follow = 1;
-            pf.kld_vl = vl;
+        if (lead_at(sc, tr, &b->path, 0, b->idx, b->nc, 0, 0.0, &gap, &vl) && vl < v0) {
+            b->pf.kld_follow = 1;
+            b->pf.kld_vl = vl;
         }
     }
     if (is_lateral(m)) {
         int c;
-        pf.target_free = 1;
-        for (c = 0; c < nc; c++) {
-            const cormp_pred_t *pr = &sc->pred[idx[c]];
+        b->pf.target_free = 1;
+        for (c = 0; c < b->nc; c++) {
+            const cormp_pred_t *pr = &sc->pred[b->idx[c]];
             /* "free" = no slower lead within reach: behind a faster one the
              * change may still speed up, the lead-following law caps it */
             if ((pr->lane == target_lane || pr->lane_end == target_lane) && pr->x[0] > 0.0 &&
                 pr->x[0] < v0 * T + p->crowd_ahead_m && pr->vx <= v0) {
-                pf.target_free = 0;
+                b->pf.target_free = 0;
             }
         }
     }
+}
+
+/* The speed profile of one maneuver (STOP's fitted to its stop point). */
+static void build_profile(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, build_t *b)
+{
+    cormp_traj_t *tr = &sc->traj[m];
+    int n = (int)sc->n_samples;
+    double v0 = w->ego.speed_mps;
+    double hx_e = 0.5 * w->ego.length_m;
+
     if (m == CORMP_M_STOP) {
         double xs = stop_point(p, w, sc);
         if (xs >= CORMP_FAR) {
-            pf.b_stop = p->stop_decel_mps2;
-            (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc, NULL);
+            b->pf.b_stop = p->stop_decel_mps2;
+            (void)integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
         } else {
             double d = xs - hx_e;
             int it;
             double a0 = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
-            pf.b_stop = d > 0.05 ? v0 * v0 / (2.0 * d) : -p->a_min_mps2;
+            b->pf.b_stop = d > 0.05 ? v0 * v0 / (2.0 * d) : -p->a_min_mps2;
             /* first guess with the jerk-limited ramp: reaching -b from a0 takes
              * t_r = (a0 + b) / |jerk_min|, about v t_r / 2 of extra distance */
             for (it = 0; it < 2 && d > 0.05; it++) {
-                double tr_s = cormp_max(0.0, a0 + pf.b_stop) / -p->jerk_min_mps3;
+                double tr_s = cormp_max(0.0, a0 + b->pf.b_stop) / -p->jerk_min_mps3;
                 double d_eff = cormp_max(d - 0.5 * v0 * tr_s, 0.25 * d);
-                pf.b_stop = v0 * v0 / (2.0 * d_eff);
+                b->pf.b_stop = v0 * v0 / (2.0 * d_eff);
             }
-            pf.b_stop = cormp_min(pf.b_stop, -p->a_min_mps2);
+            b->pf.b_stop = cormp_min(b->pf.b_stop, -p->a_min_mps2);
             for (it = 0; it < CORMP_STOP_ITER; it++) {
-                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc, NULL);
+                double end = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
                 if (end <= d + 0.05 || d <= 0.05) {
                     break;
                 }
-                if (pf.b_stop >= -p->a_min_mps2) {
+                if (b->pf.b_stop >= -p->a_min_mps2) {
                     tr->dyn_fail = 1;
                     break;
                 }
                 /* overshoot: scale by the ratio of distances (plus a step) */
-                pf.b_stop = cormp_min(-p->a_min_mps2, pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
+                b->pf.b_stop = cormp_min(-p->a_min_mps2, b->pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
             }
             if (it == CORMP_STOP_ITER) {
-                double end = integrate(p, w, sc, tr, n, &pf, &path, idx, nc, NULL);
+                double end = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
                 tr->dyn_fail = (uint8_t)(end > d + 0.05);
             }
             if (d <= 0.05 && v0 > 0.1) {
@@ -717,11 +805,24 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         }
     } else {
         int kls_same = 0;
-        (void)integrate(p, w, sc, tr, n, &pf, &path, idx, nc, &kls_same);
+        (void)integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, &kls_same);
         if (m == CORMP_M_KLA) {
             sc->kls_is_kla = (uint8_t)kls_same;
         }
     }
+
+}
+
+/* The path from the profile's transition distance, its samples, lanes and
+ * lateral acceleration. */
+static void build_end(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, int target_lane,
+                      double t_lat_s, build_t *b)
+{
+    cormp_traj_t *tr = &sc->traj[m];
+    int n = (int)sc->n_samples, k;
+    double T = (double)(n - 1) * p->dt_s, D;
+    const cormp_lane_t *l0 = &w->lane[sc->ego_lane];
+    const cormp_lane_t *lt = &w->lane[target_lane];
 
     /* Transition distance from the profile (extended at the end speed). */
     {
@@ -741,48 +842,48 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
              * (0, 0, slope m0) to (D, dy, 0) does not overshoot when
              * |m0| <= 3 |dy| / D, so shorten D to that (not below 40 %). */
             double dyt = cormp_lane_y(lt, 0.0);
-            if (path.m0 * dyt > 0.0) {
-                D = cormp_max(cormp_min(D, 3.0 * fabs(dyt) / fabs(path.m0)), 0.4 * D);
+            if (b->path.m0 * dyt > 0.0) {
+                D = cormp_max(cormp_min(D, 3.0 * fabs(dyt) / fabs(b->path.m0)), 0.4 * D);
             }
         }
     }
     tr->lc_dist_m = D;
     {
         double smax = cormp_max(D, tr->s[n - 1] + p->crowd_ahead_m + 60.0);
-        int same = fabs(D - path.D) < 1e-9 && fabs(smax - path.s_max) < 1e-9;
-        path.D = D;
+        int same = fabs(D - b->path.D) < 1e-9 && fabs(smax - b->path.s_max) < 1e-9;
+        b->path.D = D;
         tr->path_smax_m = smax;
         if (!same) {
-            path_table(&path, smax); /* the estimate's table is exact when D did not change */
+            path_table(&b->path, smax); /* the estimate's table is exact when D did not change */
         }
-        memcpy(tr->ytab, path.tab, sizeof tr->ytab);
-        tr->ytab_lo = path.lo;
-        tr->ytab_hi = path.hi;
+        memcpy(tr->ytab, b->path.tab, sizeof tr->ytab);
+        tr->ytab_lo = b->path.lo;
+        tr->ytab_hi = b->path.hi;
         /* samples from the table: linear interpolation between 33 points is
          * within about 1 cm of the cubic for a lane change (h^2 y'' / 8) */
         for (k = 0; k < n; k++) {
-            tr->y[k] = path_y_fast(&path, tr->s[k]);
+            tr->y[k] = path_y_fast(&b->path, tr->s[k]);
         }
-        tr->y[0] = path_y(&path, 0.0);
+        tr->y[0] = path_y(&b->path, 0.0);
     }
     {
-        double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - path.off0;
+        double dy = cormp_lane_y(lt, D) - cormp_lane_y(l0, 0.0) - b->path.off0;
         /* across the lanes: with the ego's heading off its lane (or on a
          * curve) the lanes themselves slope in ego axes; that slope is no
          * sideways move (at 0.27 rad of heading, highway-env at 16 m/s, it
          * made a change under way four times as steep as it is) */
-        double dy_lane = cormp_lane_y(lt, D) - cormp_lane_y(l0, D) - path.off0;
+        double dy_lane = cormp_lane_y(lt, D) - cormp_lane_y(l0, D) - b->path.off0;
         double alat = 0.0;
         tr->slope_max = 1.5 * fabs(dy) / D;
         tr->slope_lane = 1.5 * fabs(dy_lane) / D;
-        int flat = !path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
+        int flat = !b->path.curved && l0->c[2] == 0.0 && l0->c[3] == 0.0 && lt->c[2] == 0.0 && lt->c[3] == 0.0;
         uint8_t cand[CORMP_MAX_LANES] = {0};
         int cand_ready = 0; /* cand is filled when first needed */
         for (k = 0; k < n; k++) {
             if (!flat && (k % 4 == 0 || k == n - 1)) {
                 /* the peak of v^2 |y''|: every 4th sample is enough for a
                  * resource (|y''| of a cubic is linear in s) */
-                alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&path, tr->s[k])));
+                alat = cormp_max(alat, tr->v[k] * tr->v[k] * fabs(path_ddy(&b->path, tr->s[k])));
             }
             if (target_lane == sc->ego_lane && tr->s[k] <= l0->x_end_m &&
                 fabs(tr->y[k] - cormp_lane_y(l0, tr->s[k])) <= 0.5 * l0->width_m) {
@@ -797,7 +898,35 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
         }
         tr->a_lat_peak_mps2 = alat;
     }
+}
+
+int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
+                           int target_lane, double t_lat_s)
+{
+    build_t b;
+    build_begin(p, w, sc, m, target_lane, t_lat_s, &b);
+    build_profile(p, w, sc, m, &b);
+    build_end(p, w, sc, m, target_lane, t_lat_s, &b);
     return 0;
+}
+
+/* Two maneuvers' trajectories built together (neither STOP): their
+ * profiles integrated side by side (integrate2()), the same results as
+ * building one after the other. */
+static void build_pair(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m_a, int target_a,
+                       int m_b, int target_b, double t_lat_s)
+{
+    build_t a, b;
+    int kls_same = 0;
+    build_begin(p, w, sc, m_a, target_a, t_lat_s, &a);
+    build_begin(p, w, sc, m_b, target_b, t_lat_s, &b);
+    integrate2(p, w, sc, (int)sc->n_samples, &sc->traj[m_a], &a.pf, &a.path, a.idx, a.nc, &kls_same, &sc->traj[m_b],
+               &b.pf, &b.path, b.idx, b.nc);
+    if (m_a == CORMP_M_KLA) {
+        sc->kls_is_kla = (uint8_t)kls_same;
+    }
+    build_end(p, w, sc, m_a, target_a, t_lat_s, &a);
+    build_end(p, w, sc, m_b, target_b, t_lat_s, &b);
 }
 
 /* ---- feasibility rules ---- */
@@ -1435,8 +1564,21 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
     if (m == CORMP_M_KLS && sc->kls_is_kla && sc->traj[CORMP_M_KLA].target_lane == target) {
         /* the same profile from the same state on the same path: KLA's trajectory */
         *tr = sc->traj[CORMP_M_KLA];
+    } else if (sc->built[m]) {
+        /* built with CLL's or KLA's, from the same inputs */
     } else {
-        (void)cormp_build_trajectory(p, w, sc, m, target, lat != NULL ? lat->t_lat_s : p->lc_duration_s);
+        const double t_lat = lat != NULL ? lat->t_lat_s : p->lc_duration_s;
+        /* CLR is built with CLL and KLD with KLA when both are built this
+         * cycle (each pair on inputs that do not depend on the other's
+         * identification; STOP fits its profile alone) */
+        int m_b = m == CORMP_M_CLL ? CORMP_M_CLR : (m == CORMP_M_KLA ? CORMP_M_KLD : -1);
+        int target_b = m_b >= 0 ? target_of(sc, w, m_b) : -1;
+        if (target_b >= 0) {
+            build_pair(p, w, sc, m, target, m_b, target_b, t_lat);
+            sc->built[m_b] = 1;
+        } else {
+            (void)cormp_build_trajectory(p, w, sc, m, target, t_lat);
+        }
     }
     ev->target_lane_rel = w->lane[target].rel_index;
     ev->target_speed_mps = tr->v[n - 1];

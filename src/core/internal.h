@@ -26,6 +26,15 @@
 #define CORMP_FAR 1e3              /* "none" for ttc_min_s and min_gap_m */
 #define CORMP_LC_PROGRESS_M 0.25   /* lateral progress that renews a lane change commitment */
 
+/* A hot function the compiler should inline at every call even where its
+ * size would make it decline (a per-sample step called from two loops): its
+ * state is then kept in registers, not in memory. */
+#if defined(__GNUC__)
+#define CORMP_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define CORMP_ALWAYS_INLINE static inline
+#endif
+
 static inline double cormp_clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);

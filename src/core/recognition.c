@@ -314,6 +314,7 @@ void cormp_recognise(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
     }
     sc->est_valid = 0;
     sc->kls_is_kla = 0;
+    memset(sc->built, 0, sizeof sc->built);
     T = (double)(n - 1) * p->dt_s;
     memset(sc->lane_of_rel, -1, sizeof sc->lane_of_rel);
     memset(sc->blocked, 0, sizeof sc->blocked);
