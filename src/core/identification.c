@@ -316,6 +316,21 @@ static double normal_clearance(const cormp_pred_t *pr, const cormp_traj_t *tr, i
     return cormp_max(latc_ax, dn - ext - hw_e);
 }
 
+/* The lateral term of the safety resource for a clearance c (less the
+ * uncertainty), clamp(c / safe_lat, 0, 1) with safe_lat > 0: c >= safe_lat
+ * gives c / safe_lat >= 1 and c < 0 a quotient below 0, the clamp's 1 and 0
+ * without the division (side by side in one lane c is negative). */
+static inline double mu_lat_of(double c, double safe_lat)
+{
+    if (c >= safe_lat) {
+        return 1.0;
+    }
+    if (c < 0.0) {
+        return 0.0;
+    }
+    return cormp_clamp(c / safe_lat, 0.0, 1.0);
+}
+
 /* Side by side with the ego now (longitudinally within the collision
  * margin) and laterally clear: half of the present clearance, the collision
  * margin for this object (no maneuver can change the present; one that
@@ -1324,8 +1339,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                     double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
                     lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
                 }
-                mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0
-                                                          : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+                mu_lat = mu_lat_of(lat_meet - ulat, p->safe_lat_m);
                 if (mu_lat < safety) {
                     double gap = lonc - (pr->unc0_m + g_unc[k]), d, mu_lon;
                     if (gap <= 0.0) {
@@ -1384,8 +1398,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                 double ym = path_y_fast(&path, tr->s[k] + cormp_max(lonc, 0.0));
                 lat_meet = fabs(pr->y[k] - ym) - pr->hy - hy_e;
             }
-            /* x >= s > 0 gives x / s >= 1: the clamp's 1 without the division */
-            mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0 : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+            mu_lat = mu_lat_of(lat_meet - ulat, p->safe_lat_m);
             /* The clearance across the path can only raise latc above
              * latc_ax, and lat_meet with it where no meeting point was
              * taken. It is needed only where that can change something:
@@ -1407,8 +1420,7 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                                         p->inflate_lon_m + unc, latc_ax);
                 if (!meet) {
                     lat_meet = latc;
-                    mu_lat = lat_meet - ulat >= p->safe_lat_m ? 1.0
-                                                              : cormp_clamp((lat_meet - ulat) / p->safe_lat_m, 0.0, 1.0);
+                    mu_lat = mu_lat_of(lat_meet - ulat, p->safe_lat_m);
                 }
             }
             if (mu_lat >= safety && latc >= lat_m) {
