@@ -201,6 +201,10 @@ typedef struct {
      * t = 0 and the smallest x travel over the horizon (their x at sample k
      * is at least est_sx0[c] + u_k est_sd[c]) */
     double est_sx0[CORMP_MAX_OBJECTS], est_sd[CORMP_MAX_OBJECTS];
+    /* candidate c's lateral clearance needed on the estimate's path: the
+     * ego's half width plus inflate_lat_m, or less when it is side by side
+     * now (lead_margins()) */
+    double est_hy_need[CORMP_MAX_OBJECTS];
     /* KLA's profile this cycle is also KLS's: at every sample either KLA's
      * target acceleration was 0 or the lead-following law was below both
      * targets (so KLS's trajectory is a copy of KLA's) */

@@ -98,6 +98,7 @@ typedef struct {
     double lead_hx_max;       /* largest half length among the lead candidates */
     uint8_t (*memo)[CORMP_MAX_SAMPLES]; /* the keep-lane estimate's lateral test results, or NULL */
     const double *sx0, *sd;   /* lead_bounds() of the candidates */
+    const double *hy_need;    /* lead_margins() of the candidates */
     const double *u;          /* u_k = k / (n - 1) as in the prediction (the scene's) */
     double hx_e;              /* the ego's half length */
     double hw_e;              /* the ego's half width */
@@ -345,6 +346,20 @@ static double side_by_side_margin(const cormp_pred_t *pr, double y0, double hx_e
     return 1e30;
 }
 
+/* For each lead candidate (idx order) the lateral clearance it must leave
+ * the path to be out of the way: the ego's half width plus inflate_lat_m,
+ * or plus the collision margin when that is smaller (side by side now,
+ * side_by_side_margin()); the same at every sample, so made once per path. */
+static void lead_margins(const path_t *pa, const cormp_scene_t *sc, const uint8_t *idx, int nc, double *hy_need)
+{
+    int c;
+    for (c = 0; c < nc; c++) {
+        const cormp_pred_t *pr = &sc->pred[idx[c]];
+        hy_need[c] = pa->hw_e + cormp_min(pa->inflate_lat,
+                                          side_by_side_margin(pr, pa->tab[0], pa->hx_e, pa->hw_e, pa->inflate_lon));
+    }
+}
+
 /* Nearest lead at sample k: the nearest object ahead that is in the way
  * where the ego's path meets it (the path's y where the ego's front reaches
  * the object's rear), or any object in a lane change's target lane. Returns 1
@@ -384,10 +399,9 @@ static inline int lead_at(const cormp_scene_t *sc,
                  * the same margin as the collision rule's (half of the present
                  * clearance), or an object the collision rule lets the ego pass
                  * (a car stopped across the ego's path just short of it) would
-                 * still be a lead at a negative gap and hold the ego at standstill. */
-                double hy_need = path->hw_e + cormp_min(path->inflate_lat,
-                                                        side_by_side_margin(pr, path->tab[0], hx_e, path->hw_e,
-                                                                            path->inflate_lon));
+                 * still be a lead at a negative gap and hold the ego at
+                 * standstill (lead_margins(), per candidate). */
+                double hy_need = path->hy_need[c];
                 double y_meet, off = fabs(pr->y[k] - path->tab[0]) - pr->hy - hy_need;
                 int clear = off >= path->range; /* clear of anything the path can reach */
                 if (!clear) {
@@ -671,6 +685,7 @@ typedef struct {
     int nc;
     uint8_t idx[CORMP_MAX_OBJECTS];
     double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
+    double hy_need[CORMP_MAX_OBJECTS];
 } build_t;
 
 /* The first path estimate, its lead candidates and the profile's settings. */
@@ -721,6 +736,7 @@ static void build_begin(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         b->path.memo = sc->est_lead_memo;
         b->path.sx0 = sc->est_sx0;
         b->path.sd = sc->est_sd;
+        b->path.hy_need = sc->est_hy_need;
     } else {
         path_table(&b->path, cormp_max(b->path.D, tr->s[n - 1] + p->crowd_ahead_m + 60.0));
         for (k = 0; k < n; k++) {
@@ -728,8 +744,10 @@ static void build_begin(const cormp_params_t *p, const cormp_world_t *w, cormp_s
         }
         b->nc = lead_candidates(p, w, sc, tr, n, b->idx, &b->path.lead_hx_max);
         lead_bounds(p, sc, b->idx, b->nc, n, b->sx0, b->sd);
+        lead_margins(&b->path, sc, b->idx, b->nc, b->hy_need);
         b->path.sx0 = b->sx0;
         b->path.sd = b->sd;
+        b->path.hy_need = b->hy_need;
         if (target_lane == sc->ego_lane) {
             sc->est_d = b->path.D;
             sc->est_smax = b->path.s_max;
@@ -745,6 +763,7 @@ static void build_begin(const cormp_params_t *p, const cormp_world_t *w, cormp_s
             memset(sc->est_lead_memo, 0, (size_t)b->nc * sizeof sc->est_lead_memo[0]);
             b->path.memo = sc->est_lead_memo;
             memcpy(sc->est_sx0, b->sx0, (size_t)b->nc * sizeof b->sx0[0]);
+            memcpy(sc->est_hy_need, b->hy_need, (size_t)b->nc * sizeof b->hy_need[0]);
             memcpy(sc->est_sd, b->sd, (size_t)b->nc * sizeof b->sd[0]);
             sc->est_valid = 1;
         }
