@@ -25,6 +25,21 @@ if(CORMP_HARDEN)
     "$<$<NOT:$<CONFIG:Debug>>:-D_FORTIFY_SOURCE=2>")
   add_link_options(-Wl,-z,relro -Wl,-z,now)
 endif()
+# Link-time optimisation in the optimised builds: the core's phases call
+# each other's small helpers across files (lane lookups, the RSS terms,
+# the mu functions), which the compiler can then inline. Not with the
+# sanitizers, coverage or the fuzzers (their own instrumented builds).
+option(CORMP_LTO "Link-time optimisation for Release and RelWithDebInfo" ON)
+if(CORMP_LTO AND NOT CORMP_SANITIZE AND NOT CORMP_COVERAGE AND NOT CORMP_FUZZ)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT cormp_ipo_ok OUTPUT cormp_ipo_msg LANGUAGES C)
+  if(cormp_ipo_ok)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
+  else()
+    message(STATUS "cormp: no link-time optimisation (${cormp_ipo_msg})")
+  endif()
+endif()
 if(CORMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Instructions per cormp_step with valgrind's callgrind (deterministic,
-# independent of the machine's clock and of anything else running on it):
+# Instructions per cormp_step (cormp-bench's bench_cycle) with valgrind's
+# callgrind (deterministic, independent of the machine's clock and of
+# anything else running on it):
 # the mean over the cycles, and the distribution of the single cycles
-# (median, p99, max: callgrind dumps its counts after every cormp_step), so
+# (median, p99, max: callgrind dumps its counts after every cycle), so
 # that the slowest cycle's cost can be told apart from a preempted one.
 # Usage: bench/callgrind.sh [path/to/cormp-bench] [cycles] [objects...]
 set -euo pipefail
@@ -19,7 +20,7 @@ trap 'rm -rf "$tmp"' EXIT
 for scene in treadmill drive; do
   for n in $sizes; do
     rm -f "$tmp"/cg.*
-    valgrind --tool=callgrind --toggle-collect=cormp_step --dump-after=cormp_step \
+    valgrind --tool=callgrind --toggle-collect=bench_cycle --dump-after=bench_cycle \
       --callgrind-out-file="$tmp/cg.out" \
       "$bench" --scene "$scene" --objects "$n" --cycles "$cycles" --warmup 0 >/dev/null 2>"$tmp/log"
     # one file per call (cg.out.1 ...): its "summary:" (or "totals:") line

@@ -46,6 +46,20 @@ static double worst_cpu_us; /* CPU time of the slowest cycle by the wall clock *
 static int n_over;          /* cycles over OVER_US by the wall clock */
 #define OVER_US 200.0       /* the max goal per cycle */
 
+/* One planning cycle. A function of its own, never inlined or specialised
+ * (also with link-time optimisation, which sees that cormp_step has this one
+ * caller), so that bench/callgrind.sh can count each cycle's instructions
+ * by its name. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((noinline, noclone))
+#elif defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static cormp_status_t bench_cycle(int64_t t_us)
+{
+    return cormp_step(&ctx, &world, t_us, &out);
+}
+
 static uint32_t rng_state;
 static uint64_t out_hash; /* FNV-1a over every output field of the run */
 static int drive_scene; /* the ego's speed follows its decisions */
@@ -263,7 +277,7 @@ static int run(int n_obj, int cycles, int warmup)
         t_us += 100000;
         c0 = cpu_s();
         t0 = now_s();
-        st = cormp_step(&ctx, &world, t_us, &out);
+        st = bench_cycle(t_us);
         t1 = now_s();
         c1 = cpu_s();
         if (st != CORMP_OK) {
