@@ -270,6 +270,26 @@ typedef struct {
     double a_lat_max;
 } traj_terms_t;
 
+/* The path keeps its y (the lateral coefficients are +-0, so y' and y''
+ * are +-0 at every u) and moves forward at every u: x' = c1 + u (2 c2 +
+ * 3 u c3) with |2 c2| + |3 c3| at most half of c1 > 0 stays positive
+ * whatever the rounding. Its curvature is then +-0 and its heading +-0 (the
+ * atan2 shortcut) at every sample: the steering terms, the lateral
+ * acceleration and the path's share of J_O are zero. A keep-lane path of a
+ * centred ego is one (its control points are 0, D/3, 2D/3, D along x). */
+static int path_straight_ahead(const cubic_t *c)
+{
+    return c->cy[1] == 0.0 && c->cy[2] == 0.0 && c->cy[3] == 0.0 && c->cx[1] > 0.0 &&
+           2.0 * fabs(c->cx[2]) + 3.0 * fabs(c->cx[3]) <= 0.5 * c->cx[1];
+}
+
+/* A lane whose heading is +-0 everywhere (only c0 set): its J_O share is
+ * zero, and a zero of either sign gives the same squared difference. */
+static int lane_straight(const cormp_lane_t *l)
+{
+    return l->c[1] == 0.0 && l->c[2] == 0.0 && l->c[3] == 0.0;
+}
+
 /* Integrate the SM1 terms along one maneuver's path and speed profile. */
 static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                        const cormp_eval_t *e, traj_terms_t *t)
@@ -278,20 +298,28 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
     cubic_t cb;
     cubic_of(e->ctrl_x_m, e->ctrl_y_m, &cb);
-    for (int k = 0; k <= PATH_SAMPLES; k++) {
-        double u = (double)k / PATH_SAMPLES;
-        x = poly3(cb.cx, u);
-        y = poly3(cb.cy, u);
-        u_tab[k] = u;
-        /* metres: no overflow for hypot() to guard against */
-        s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
-        px = x;
-        py = y;
-    }
-    double path_len = s_tab[PATH_SAMPLES];
     const cormp_lane_t *lt = lane_at(w, e->target_lane_rel);
     if (lt == NULL) {
         lt = lane_at(w, 0);
+    }
+    int straight = path_straight_ahead(&cb);
+    int lane_curved = lt != NULL && !lane_straight(lt);
+    /* A straight path along a straight lane contributes nothing but its
+     * speed profile: no arc-length table, no point on the path (a path
+     * length of 0 skips them below, as for a path that does not move). */
+    double path_len = 0.0;
+    if (!straight || lane_curved) {
+        for (int k = 0; k <= PATH_SAMPLES; k++) {
+            double u = (double)k / PATH_SAMPLES;
+            x = poly3(cb.cx, u);
+            y = poly3(cb.cy, u);
+            u_tab[k] = u;
+            /* metres: no overflow for hypot() to guard against */
+            s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
+            px = x;
+            py = y;
+        }
+        path_len = s_tab[PATH_SAMPLES];
     }
     double vlim = lt != NULL ? lt->speed_limit_mps : 0.0;
     double v0 = w->ego.speed_mps;
@@ -324,16 +352,20 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
                 double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
                 u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
             }
-            cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
-            double sp2 = dx * dx + dy * dy;
-            if (sp2 > 1e-12) {
-                kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
-                heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
+            if (straight) {
+                x = poly3(cb.cx, u); /* only where it is, for the lane's heading there */
+            } else {
+                cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
+                double sp2 = dx * dx + dy * dy;
+                if (sp2 > 1e-12) {
+                    kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
+                    heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
+                }
             }
             xx = x + (s > path_len ? s - path_len : 0.0);
         }
         double delta = atan_or_zero(bp->wheelbase_m * kappa);
-        double lane_h = lt != NULL ? lane_heading(lt, xx) : 0.0;
+        double lane_h = lane_curved ? lane_heading(lt, xx) : 0.0;
         double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
         t->j_a += a * a * w_int;
         t->j_sa += delta * delta * w_int;
