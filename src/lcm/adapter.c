@@ -329,23 +329,47 @@ static int check_object(const cormp_object_msg_t *o)
     }
 }
 
+/* Slots of the id set below: a power of two, twice the capacity, so a
+ * probe always ends at a free slot well before it has seen them all. */
+#define ID_SET_SLOTS (2 * CORMP_MAX_OBJECTS)
+
+/* Whether two of the n ids (each >= 0, n <= CORMP_MAX_OBJECTS) are equal:
+ * an open-addressing set, one pass instead of comparing every pair. */
+static int has_duplicate_id(const cormp_object_msg_t *obj, int n)
+{
+    int32_t slot[ID_SET_SLOTS];
+    int i, probe;
+    for (i = 0; i < ID_SET_SLOTS; i++) {
+        slot[i] = -1;
+    }
+    for (i = 0; i < n; i++) {
+        int32_t id = obj[i].id;
+        /* multiplicative hashing (2^32 / phi): middle bits of the product */
+        uint32_t h = (((uint32_t)id * 2654435761u) >> 16) & (ID_SET_SLOTS - 1u);
+        for (probe = 0; probe < ID_SET_SLOTS; probe++) {
+            if (slot[h] < 0) {
+                slot[h] = id;
+                break;
+            }
+            if (slot[h] == id) {
+                return 1;
+            }
+            h = (h + 1u) & (ID_SET_SLOTS - 1u);
+        }
+    }
+    return 0;
+}
+
 static int check_objects(const cormp_objects_msg_t *m)
 {
-    int i, j, r;
+    int i, r;
     for (i = 0; i < m->n_obj; i++) {
         r = check_object(&m->obj[i]);
         if (r != RX_OK) {
             return r;
         }
     }
-    for (i = 0; i < m->n_obj; i++) {
-        for (j = i + 1; j < m->n_obj; j++) {
-            if (m->obj[i].id == m->obj[j].id) {
-                return CORMP_RX_DUPLICATE_ID;
-            }
-        }
-    }
-    return RX_OK;
+    return has_duplicate_id(m->obj, m->n_obj) ? CORMP_RX_DUPLICATE_ID : RX_OK;
 }
 
 static int check_lane(const cormp_lane_msg_t *l)

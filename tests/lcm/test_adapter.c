@@ -619,6 +619,55 @@ static void test_duplicate_ids(void **state)
     assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROAD, CORMP_RX_DUPLICATE_ID), 2);
 }
 
+/* A full list: 64 distinct ids are accepted even when they all share a
+ * hash slot of the adapter's id set (ids 2^23 apart), and one repeated id
+ * is found wherever the two are, first and last included. */
+static void test_duplicate_ids_full_list(void **state)
+{
+    int i;
+    (void)state;
+    testmsg_objects(&objs, T0, 1, CORMP_MAX_OBJECTS);
+    for (i = 0; i < CORMP_MAX_OBJECTS; i++) {
+        objs.obj[i].id = i * (1 << 23);
+    }
+    assert_int_equal(send_objs(T0), CORMP_OK);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0, &world, NULL, NULL), CORMP_ERR_MISSING);
+    assert_int_equal(world.n_obj, CORMP_MAX_OBJECTS);
+    assert_int_equal(world.obj[63].id, 63u << 23);
+
+    objs.seq = 2;
+    objs.utime = T0 + 1;
+    objs.obj[63].id = objs.obj[0].id;
+    assert_int_equal(send_objs(T0 + 1), CORMP_ERR_DUPLICATE);
+    assert_rejected_once(CORMP_CH_OBJECTS, CORMP_RX_DUPLICATE_ID);
+
+    testmsg_objects(&objs, T0 + 2, 3, CORMP_MAX_OBJECTS);
+    objs.obj[40].id = objs.obj[17].id;
+    assert_int_equal(send_objs(T0 + 2), CORMP_ERR_DUPLICATE);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_DUPLICATE_ID), 2);
+}
+
+/* A shorter list replaces a longer one: the world holds the new objects
+ * and nothing of the old ones after them. */
+static void test_shorter_list_leaves_nothing_behind(void **state)
+{
+    static const cormp_object_t zero;
+    int i;
+    (void)state;
+    send_valid_scene(T0, 1);
+    testmsg_objects(&objs, T0 + 1000, 2, 5);
+    assert_int_equal(send_objs(T0 + 1000), CORMP_OK);
+    testmsg_objects(&objs, T0 + 2000, 3, 1);
+    objs.obj[0].x_m = -40.0;
+    assert_int_equal(send_objs(T0 + 2000), CORMP_OK);
+    assert_int_equal(cormp_adapter_build_world(&ad, T0 + 2000, &world, NULL, NULL), CORMP_OK);
+    assert_int_equal(world.n_obj, 1);
+    assert_true(world.obj[0].x_m == -40.0);
+    for (i = 1; i < CORMP_MAX_OBJECTS; i++) {
+        assert_memory_equal(&world.obj[i], &zero, sizeof zero);
+    }
+}
+
 static void test_no_ego_lane(void **state)
 {
     (void)state;
@@ -926,6 +975,8 @@ int main(void)
         T(test_non_positive_utime_refused),
         T(test_absurd_age_is_stale),
         T(test_duplicate_ids),
+        T(test_duplicate_ids_full_list),
+        T(test_shorter_list_leaves_nothing_behind),
         T(test_no_ego_lane),
         T(test_unknown_channel),
         T(test_rejected_message_keeps_latest_but_blocks_planning),
