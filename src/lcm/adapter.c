@@ -512,12 +512,17 @@ static void take_ego(cormp_adapter_t *ad, const cormp_ego_msg_t *m)
     ad->odom_yaw_rad = m->odom_yaw_rad;
 }
 
+/* The object and lane slots from n_obj / n_lane on are kept zero (from
+ * init on), so the world gets only the used ones copied: a new list clears
+ * the slots the previous one used beyond it, not the whole array. */
 static void take_objects(cormp_adapter_t *ad, const cormp_objects_msg_t *m)
 {
     int i;
-    memset(ad->obj, 0, sizeof ad->obj);
     for (i = 0; i < m->n_obj; i++) {
         conv_object(&m->obj[i], &ad->obj[i]);
+    }
+    if (ad->n_obj > m->n_obj) {
+        memset(&ad->obj[m->n_obj], 0, (size_t)(ad->n_obj - m->n_obj) * sizeof ad->obj[0]);
     }
     ad->n_obj = (uint16_t)m->n_obj;
 }
@@ -525,9 +530,11 @@ static void take_objects(cormp_adapter_t *ad, const cormp_objects_msg_t *m)
 static void take_road(cormp_adapter_t *ad, const cormp_road_msg_t *m)
 {
     int i;
-    memset(ad->lane, 0, sizeof ad->lane);
     for (i = 0; i < m->n_lane; i++) {
         conv_lane(&m->lane[i], &ad->lane[i]);
+    }
+    if (ad->n_lane > m->n_lane) {
+        memset(&ad->lane[m->n_lane], 0, (size_t)(ad->n_lane - m->n_lane) * sizeof ad->lane[0]);
     }
     ad->n_lane = (uint16_t)m->n_lane;
 }
@@ -914,12 +921,14 @@ cormp_status_t cormp_adapter_build_world(const cormp_adapter_t *ad, int64_t now_
     if (use[CORMP_CH_EGO]) {
         world->ego = ad->ego;
     }
+    /* The unused slots are zero in the adapter (take_objects, take_road)
+     * as in the zeroed world: only the used ones are copied. */
     if (use[CORMP_CH_OBJECTS]) {
-        memcpy(world->obj, ad->obj, sizeof world->obj);
+        memcpy(world->obj, ad->obj, (size_t)ad->n_obj * sizeof world->obj[0]);
         world->n_obj = ad->n_obj;
     }
     if (use[CORMP_CH_ROAD]) {
-        memcpy(world->lane, ad->lane, sizeof world->lane);
+        memcpy(world->lane, ad->lane, (size_t)ad->n_lane * sizeof world->lane[0]);
         world->n_lane = ad->n_lane;
     }
     if (use[CORMP_CH_SIGNALS]) {
