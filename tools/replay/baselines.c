@@ -328,8 +328,12 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     double dt = cp->horizon_s / TIME_SAMPLES;
     double s = 0.0, delta_prev = 0.0;
     int seg = 0;
-    t->j_a = t->j_sa = t->j_sr = t->j_l = t->j_v = t->j_o = 0.0;
-    t->a_lat_max = 0.0;
+    /* Sums in locals: a store through t may alias the doubles read through e,
+     * w and bp, which then had to be read again. Same order of additions. */
+    double j_a = 0.0, j_sa = 0.0, j_sr = 0.0, j_v = 0.0, j_o = 0.0, a_lat_max = 0.0;
+    /* A straight path along a straight lane: the steering, heading and
+     * lateral terms would be sums of exact zeros, they stay 0. */
+    int geometry = !straight || lane_curved;
     for (int k = 0; k <= TIME_SAMPLES; k++) {
         double tt = k * dt;
         double v = v0 + e->accel_mps2 * tt;
@@ -341,47 +345,55 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
         if (v < 0.0) {
             v = 0.0;
         }
-        double kappa = 0.0, heading = 0.0, xx = s;
-        if (path_len > 1e-6) {
-            while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
-                seg++;
-            }
-            double u = 1.0;
-            if (s < path_len) {
-                double ds = s_tab[seg + 1] - s_tab[seg];
-                double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
-                u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
-            }
-            if (straight) {
-                x = poly3(cb.cx, u); /* only where it is, for the lane's heading there */
-            } else {
-                cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
-                double sp2 = dx * dx + dy * dy;
-                if (sp2 > 1e-12) {
-                    kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
-                    heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
-                }
-            }
-            xx = x + (s > path_len ? s - path_len : 0.0);
-        }
-        double delta = atan_or_zero(bp->wheelbase_m * kappa);
-        double lane_h = lane_curved ? lane_heading(lt, xx) : 0.0;
         double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
-        t->j_a += a * a * w_int;
-        t->j_sa += delta * delta * w_int;
-        if (k > 0) {
-            double rate = (delta - delta_prev) / dt;
-            t->j_sr += rate * rate * dt;
+        j_a += a * a * w_int;
+        j_v += (v - vlim) * (v - vlim) * w_int;
+        if (geometry) {
+            double kappa = 0.0, heading = 0.0, xx = s;
+            if (path_len > 1e-6) {
+                while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
+                    seg++;
+                }
+                double u = 1.0;
+                if (s < path_len) {
+                    double ds = s_tab[seg + 1] - s_tab[seg];
+                    double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
+                    u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
+                }
+                if (straight) {
+                    x = poly3(cb.cx, u); /* only where it is, for the lane's heading there */
+                } else {
+                    cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
+                    double sp2 = dx * dx + dy * dy;
+                    if (sp2 > 1e-12) {
+                        kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
+                        heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
+                    }
+                }
+                xx = x + (s > path_len ? s - path_len : 0.0);
+            }
+            double delta = atan_or_zero(bp->wheelbase_m * kappa);
+            double lane_h = lane_curved ? lane_heading(lt, xx) : 0.0;
+            j_sa += delta * delta * w_int;
+            if (k > 0) {
+                double rate = (delta - delta_prev) / dt;
+                j_sr += rate * rate * dt;
+            }
+            j_o += (heading - lane_h) * (heading - lane_h) * w_int;
+            double alat = fabs(v * v * kappa);
+            if (alat > a_lat_max) {
+                a_lat_max = alat;
+            }
+            delta_prev = delta;
         }
-        t->j_v += (v - vlim) * (v - vlim) * w_int;
-        t->j_o += (heading - lane_h) * (heading - lane_h) * w_int;
-        double alat = fabs(v * v * kappa);
-        if (alat > t->a_lat_max) {
-            t->a_lat_max = alat;
-        }
-        delta_prev = delta;
         s += v * dt;
     }
+    t->j_a = j_a;
+    t->j_sa = j_sa;
+    t->j_sr = j_sr;
+    t->j_v = j_v;
+    t->j_o = j_o;
+    t->a_lat_max = a_lat_max;
     t->j_l = e->end_s_m > 0.0 ? e->end_s_m : s;
 }
 
