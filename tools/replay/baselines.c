@@ -48,11 +48,19 @@ static double clampd(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, int has_lead, double v_lead,
-                       double s)
+/* IDM's free-road term (v / v0)^delta: its one pow(), the same for every
+ * vehicle at one speed in one lane, so MOBIL computes it once for each. */
+static double idm_free(const cormp_baseline_params_t *p, double v, double v0)
 {
     double vv = v > 0.0 ? v : 0.0;
-    double free_term = v0 > 0.1 ? pow(vv / v0, p->idm_delta) : 1.0;
+    return v0 > 0.1 ? pow(vv / v0, p->idm_delta) : 1.0;
+}
+
+/* IDM with the free-road term of (v, v0) given. */
+static double idm_accel_free(const cormp_baseline_params_t *p, double free_term, double v, int has_lead,
+                             double v_lead, double s)
+{
+    double vv = v > 0.0 ? v : 0.0;
     double inter = 0.0;
     if (has_lead) {
         double dv = vv - v_lead;
@@ -64,6 +72,12 @@ double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, in
         inter = (s_star / ss) * (s_star / ss);
     }
     return p->idm_a_mps2 * (1.0 - free_term - inter);
+}
+
+double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, int has_lead, double v_lead,
+                       double s)
+{
+    return idm_accel_free(p, idm_free(p, v, v0), v, has_lead, v_lead, s);
 }
 
 static const cormp_lane_t *lane_at(const cormp_world_t *w, int rel)
@@ -135,10 +149,19 @@ static void neighbours(const cormp_world_t *w, const cormp_params_t *cp, const c
     }
 }
 
-/* MOBIL incentive of changing from lane 0 (l0, its neighbours n0) to lane rel; returns 0 and sets
+/* What MOBIL needs of the ego's own lane, the same for both candidates. */
+typedef struct {
+    const cormp_lane_t *l0;
+    lane_nb_t n0;
+    double a_keep;    /* the ego's IDM acceleration if it stays */
+    double free_ego;  /* its free-road term in lane 0 */
+    double d_o;       /* the old follower's gain if the ego leaves (0 without one) */
+} mobil_own_t;
+
+/* MOBIL incentive of changing from lane 0 to lane rel; returns 0 and sets
  * *incentive if the change is safe, -1 if it is not (or the lane is missing). */
 static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
-                           const cormp_lane_t *l0, const lane_nb_t *n0, int rel, double *incentive, double *a_new)
+                           const mobil_own_t *own, int rel, double *incentive, double *a_new)
 {
     const cormp_lane_t *lt = lane_at(w, rel);
     if (lt == NULL) {
@@ -148,31 +171,27 @@ static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params
     neighbours(w, cp, lt, &nt);
     double v = w->ego.speed_mps;
     double half = 0.5 * w->ego.length_m;
-    double a_c = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0->has_lead, n0->lead_v, n0->lead_rear_x - half);
-    double at_c = cormp_idm_accel(bp, v, lt->speed_limit_mps, nt.has_lead, nt.lead_v, nt.lead_rear_x - half);
+    double a_c = own->a_keep;
+    /* equal desired speeds give the same pow() */
+    double free_t =
+        lt->speed_limit_mps == own->l0->speed_limit_mps ? own->free_ego : idm_free(bp, v, lt->speed_limit_mps);
+    double at_c = idm_accel_free(bp, free_t, v, nt.has_lead, nt.lead_v, nt.lead_rear_x - half);
     /* Physical room in the target lane. */
     if ((nt.has_lead && nt.lead_rear_x - half <= 0.0) || (nt.has_follow && -half - nt.follow_front_x <= 0.0)) {
         return -1;
     }
-    double d_n = 0.0, d_o = 0.0;
+    double d_n = 0.0;
     if (nt.has_follow) {
         double vn = nt.follow_v;
-        double a_n = cormp_idm_accel(bp, vn, lt->speed_limit_mps, nt.has_lead, nt.lead_v,
-                                     nt.lead_rear_x - nt.follow_front_x);
-        double at_n = cormp_idm_accel(bp, vn, lt->speed_limit_mps, 1, v, -half - nt.follow_front_x);
+        double free_n = idm_free(bp, vn, lt->speed_limit_mps);
+        double a_n = idm_accel_free(bp, free_n, vn, nt.has_lead, nt.lead_v, nt.lead_rear_x - nt.follow_front_x);
+        double at_n = idm_accel_free(bp, free_n, vn, 1, v, -half - nt.follow_front_x);
         if (at_n < -bp->mobil_b_safe_mps2) {
             return -1;
         }
         d_n = at_n - a_n;
     }
-    if (n0->has_follow) {
-        double vo = n0->follow_v;
-        double a_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, 1, v, -half - n0->follow_front_x);
-        double at_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, n0->has_lead, n0->lead_v,
-                                      n0->lead_rear_x - n0->follow_front_x);
-        d_o = at_o - a_o;
-    }
-    *incentive = at_c - a_c + bp->mobil_p * (d_n + d_o);
+    *incentive = at_c - a_c + bp->mobil_p * (d_n + own->d_o);
     *a_new = at_c;
     return 0;
 }
@@ -189,19 +208,30 @@ static void fallback_decision(const cormp_output_t *out, cormp_baseline_decision
 static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                       const cormp_output_t *out, cormp_baseline_decision_t *d)
 {
-    const cormp_lane_t *l0 = lane_at(w, 0);
-    if (l0 == NULL) {
+    mobil_own_t own;
+    own.l0 = lane_at(w, 0);
+    if (own.l0 == NULL) {
         fallback_decision(out, d);
         return;
     }
+    const cormp_lane_t *l0 = own.l0;
     double v = w->ego.speed_mps;
-    lane_nb_t n0;
-    neighbours(w, cp, l0, &n0);
-    double a_keep = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0.has_lead, n0.lead_v,
-                                    n0.lead_rear_x - 0.5 * w->ego.length_m);
+    double half = 0.5 * w->ego.length_m;
+    neighbours(w, cp, l0, &own.n0);
+    own.free_ego = idm_free(bp, v, l0->speed_limit_mps);
+    own.a_keep = idm_accel_free(bp, own.free_ego, v, own.n0.has_lead, own.n0.lead_v, own.n0.lead_rear_x - half);
+    own.d_o = 0.0;
+    if (own.n0.has_follow && (out->eval[CORMP_M_CLL].feasible || out->eval[CORMP_M_CLR].feasible)) {
+        double vo = own.n0.follow_v;
+        double free_o = idm_free(bp, vo, l0->speed_limit_mps);
+        double a_o = idm_accel_free(bp, free_o, vo, 1, v, -half - own.n0.follow_front_x);
+        double at_o = idm_accel_free(bp, free_o, vo, own.n0.has_lead, own.n0.lead_v,
+                                     own.n0.lead_rear_x - own.n0.follow_front_x);
+        own.d_o = at_o - a_o;
+    }
     double best = bp->mobil_a_th_mps2;
     int best_m = -1;
-    double a_cmd = a_keep;
+    double a_cmd = own.a_keep;
     double v0 = l0->speed_limit_mps;
     static const int cand[2] = {CORMP_M_CLL, CORMP_M_CLR};
     for (int k = 0; k < 2; k++) {
@@ -211,7 +241,7 @@ static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *c
         }
         double inc = 0.0, a_new = 0.0;
         int rel = m == CORMP_M_CLL ? 1 : -1;
-        if (mobil_incentive(bp, cp, w, l0, &n0, rel, &inc, &a_new) < 0) {
+        if (mobil_incentive(bp, cp, w, &own, rel, &inc, &a_new) < 0) {
             continue;
         }
         if (inc > best + TIE_EPS) {
