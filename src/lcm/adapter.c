@@ -306,7 +306,8 @@ static int check_ego(const cormp_ego_msg_t *m)
     }
 }
 
-static int check_object(const cormp_object_msg_t *o)
+/* Checks one object; a good one is left converted in *d. */
+static int check_object(const cormp_object_msg_t *o, cormp_object_t *d)
 {
     const double v[] = {o->x_m, o->y_m, o->heading_rad, o->vx_mps, o->vy_mps,
                         o->length_m, o->width_m, o->exist_prob, o->pos_std_m};
@@ -322,11 +323,8 @@ static int check_object(const cormp_object_msg_t *o)
         fabs(o->vx_mps) > CORMP_OBJ_SPEED_MAX_MPS || fabs(o->vy_mps) > CORMP_OBJ_SPEED_MAX_MPS) {
         return CORMP_RX_RANGE;
     }
-    {
-        cormp_object_t d;
-        conv_object(o, &d);
-        return core_reason(cormp_object_check(&d));
-    }
+    conv_object(o, d);
+    return core_reason(cormp_object_check(d));
 }
 
 /* Slots of the id set below: a power of two, twice the capacity, so a
@@ -360,11 +358,13 @@ static int has_duplicate_id(const cormp_object_msg_t *obj, int n)
     return 0;
 }
 
-static int check_objects(const cormp_objects_msg_t *m)
+/* The objects are converted into conv[] on the way (the core's own check
+ * needs them so), and an accepted list is taken from there. */
+static int check_objects(const cormp_objects_msg_t *m, cormp_object_t conv[CORMP_MAX_OBJECTS])
 {
     int i, r;
     for (i = 0; i < m->n_obj; i++) {
-        r = check_object(&m->obj[i]);
+        r = check_object(&m->obj[i], &conv[i]);
         if (r != RX_OK) {
             return r;
         }
@@ -517,10 +517,8 @@ static void take_ego(cormp_adapter_t *ad, const cormp_ego_msg_t *m)
  * the slots the previous one used beyond it, not the whole array. */
 static void take_objects(cormp_adapter_t *ad, const cormp_objects_msg_t *m)
 {
-    int i;
-    for (i = 0; i < m->n_obj; i++) {
-        conv_object(&m->obj[i], &ad->obj[i]);
-    }
+    /* converted by check_objects */
+    memcpy(ad->obj, ad->obj_in, (size_t)m->n_obj * sizeof ad->obj[0]);
     if (ad->n_obj > m->n_obj) {
         memset(&ad->obj[m->n_obj], 0, (size_t)(ad->n_obj - m->n_obj) * sizeof ad->obj[0]);
     }
@@ -694,13 +692,13 @@ static int decode_channel(cormp_adapter_t *ad, int ch, const void *data, int len
     return RX_OK;
 }
 
-static int check_content(const cormp_adapter_t *ad, int ch)
+static int check_content(cormp_adapter_t *ad, int ch)
 {
     switch (ch) {
     case CORMP_CH_EGO:
         return check_ego(&ad->scratch.ego);
     case CORMP_CH_OBJECTS:
-        return check_objects(&ad->scratch.objects);
+        return check_objects(&ad->scratch.objects, ad->obj_in);
     case CORMP_CH_ROAD:
         return check_road(&ad->scratch.road);
     case CORMP_CH_SIGNALS:

@@ -134,6 +134,9 @@ typedef struct cormp_adapter {
     int64_t tx_seq_maneuver;                /* sequence numbers of the outputs */
     int64_t tx_seq_status;
 
+    /* The objects of the message being validated, converted on the way. */
+    cormp_object_t obj_in[CORMP_MAX_OBJECTS];
+
     /* Decode scratch: messages are decoded here before validation. */
     union {
         cormp_ego_msg_t ego;
