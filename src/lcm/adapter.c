@@ -15,7 +15,9 @@
  * while STATUS counts no rejection. The checks below use the core's public
  * bounds (world.h) and give each rejection its reason; after them every
  * converted element also goes through the core's own per-element check
- * (plan.h), so a bound the core adds later cannot be missed here. */
+ * (plan.h), so a bound the core adds later cannot be missed here. Objects,
+ * many per message, are checked by the core's check alone (see
+ * check_object). */
 
 static const char *const k_default_names[CORMP_N_CHANNELS] = {
     "CORMP_EGO", "CORMP_OBJECTS", "CORMP_ROAD", "CORMP_SIGNALS", "CORMP_ROUTE", "CORMP_COMMAND",
@@ -306,25 +308,18 @@ static int check_ego(const cormp_ego_msg_t *m)
     }
 }
 
-/* Checks one object; a good one is left converted in *d. */
+/* Checks one object; a good one is left converted in *d. The core's check
+ * of the converted object is the whole check (the same bounds, and the
+ * reasons in the order used here: not finite, then enum, then range; a
+ * negative class converts to one >= 128), but for the one bound the
+ * conversion hides, a negative id: objects come 32 or more a message, so
+ * they are not checked twice over. */
 static int check_object(const cormp_object_msg_t *o, cormp_object_t *d)
 {
-    const double v[] = {o->x_m, o->y_m, o->heading_rad, o->vx_mps, o->vy_mps,
-                        o->length_m, o->width_m, o->exist_prob, o->pos_std_m};
-    if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) {
-        return CORMP_RX_NOT_FINITE;
-    }
-    if (o->cls < 0 || o->cls >= CORMP_CLASS_COUNT) {
-        return CORMP_RX_ENUM;
-    }
-    if (o->id < 0 || o->length_m <= 0.0 || o->length_m > CORMP_OBJ_LENGTH_MAX_M || o->width_m <= 0.0 ||
-        o->width_m > CORMP_OBJ_WIDTH_MAX_M || o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 ||
-        o->pos_std_m > CORMP_OBJ_POS_STD_MAX_M || fabs(o->x_m) > CORMP_COORD_MAX_M || fabs(o->y_m) > CORMP_COORD_MAX_M ||
-        fabs(o->vx_mps) > CORMP_OBJ_SPEED_MAX_MPS || fabs(o->vy_mps) > CORMP_OBJ_SPEED_MAX_MPS) {
-        return CORMP_RX_RANGE;
-    }
+    int r;
     conv_object(o, d);
-    return core_reason(cormp_object_check(d));
+    r = core_reason(cormp_object_check(d));
+    return r == RX_OK && o->id < 0 ? CORMP_RX_RANGE : r;
 }
 
 /* Slots of the id set below: a power of two, twice the capacity, so a

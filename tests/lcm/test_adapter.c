@@ -619,6 +619,37 @@ static void test_duplicate_ids(void **state)
     assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_ROAD, CORMP_RX_DUPLICATE_ID), 2);
 }
 
+/* An object with several faults gets the first reason of: not finite,
+ * enum, range (a negative class or id included). */
+static void test_object_reason_order(void **state)
+{
+    (void)state;
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[1].cls = -3;
+    assert_int_equal(send_objs(T0), CORMP_ERR_ENUM);
+    objs.obj[1].heading_rad = (double)NAN;
+    assert_int_equal(send_objs(T0), CORMP_ERR_NOT_FINITE);
+
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[0].id = -1;
+    objs.obj[0].cls = 9;
+    assert_int_equal(send_objs(T0), CORMP_ERR_ENUM);
+    objs.obj[0].width_m = (double)-INFINITY;
+    assert_int_equal(send_objs(T0), CORMP_ERR_NOT_FINITE);
+
+    testmsg_objects(&objs, T0, 1, 2);
+    objs.obj[1].cls = CORMP_CLASS_COUNT;
+    objs.obj[1].length_m = -1.0;
+    assert_int_equal(send_objs(T0), CORMP_ERR_ENUM);
+    objs.obj[1].cls = CORMP_CLASS_TRUCK;
+    assert_int_equal(send_objs(T0), CORMP_ERR_RANGE);
+
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_ENUM), 3);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_NOT_FINITE), 2);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, CORMP_RX_RANGE), 1);
+    assert_int_equal(cormp_adapter_rejected(&ad, CORMP_CH_OBJECTS, -1), 6);
+}
+
 /* A full list: 64 distinct ids are accepted even when they all share a
  * hash slot of the adapter's id set (ids 2^23 apart), and one repeated id
  * is found wherever the two are, first and last included. */
@@ -976,6 +1007,7 @@ int main(void)
         T(test_absurd_age_is_stale),
         T(test_duplicate_ids),
         T(test_duplicate_ids_full_list),
+        T(test_object_reason_order),
         T(test_shorter_list_leaves_nothing_behind),
         T(test_no_ego_lane),
         T(test_unknown_channel),
