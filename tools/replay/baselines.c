@@ -107,6 +107,15 @@ static double lane_heading(const cormp_lane_t *l, double x)
     return atan_or_zero(l->c[1] + x * (2.0 * l->c[2] + x * 3.0 * l->c[3]));
 }
 
+/* A lane whose heading is +-0 everywhere (only c0 set): its J_O share is
+ * zero, and a zero of either sign gives the same squared difference. Its
+ * y(x) is c0 + (+-0): c0 itself but for the sign of a zero, which a
+ * distance's fabs() does not see. */
+static int lane_straight(const cormp_lane_t *l)
+{
+    return l->c[1] == 0.0 && l->c[2] == 0.0 && l->c[3] == 0.0;
+}
+
 /* Nearest vehicle ahead of and behind the ego in one lane (ego frame). */
 typedef struct {
     int has_lead, has_follow;
@@ -123,12 +132,14 @@ static void neighbours(const cormp_world_t *w, const cormp_params_t *cp, const c
     nb->follow_front_x = 0.0;
     nb->follow_v = 0.0;
     uint16_t n = w->n_obj <= CORMP_MAX_OBJECTS ? w->n_obj : CORMP_MAX_OBJECTS;
+    int straight = lane_straight(l);
     for (uint16_t i = 0; i < n; i++) {
         const cormp_object_t *o = &w->obj[i];
         if (o->exist_prob < cp->min_exist_prob) {
             continue;
         }
-        if (fabs(o->y_m - lane_y(l, o->x_m)) > 0.5 * l->width_m) {
+        double y_lane = straight ? l->c[0] : lane_y(l, o->x_m);
+        if (fabs(o->y_m - y_lane) > 0.5 * l->width_m) {
             continue;
         }
         if (o->x_m >= 0.0) {
@@ -311,13 +322,6 @@ static int path_straight_ahead(const cubic_t *c)
 {
     return c->cy[1] == 0.0 && c->cy[2] == 0.0 && c->cy[3] == 0.0 && c->cx[1] > 0.0 &&
            2.0 * fabs(c->cx[2]) + 3.0 * fabs(c->cx[3]) <= 0.5 * c->cx[1];
-}
-
-/* A lane whose heading is +-0 everywhere (only c0 set): its J_O share is
- * zero, and a zero of either sign gives the same squared difference. */
-static int lane_straight(const cormp_lane_t *l)
-{
-    return l->c[1] == 0.0 && l->c[2] == 0.0 && l->c[3] == 0.0;
 }
 
 /* Integrate the SM1 terms along one maneuver's path and speed profile. */
