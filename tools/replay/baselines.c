@@ -328,8 +328,8 @@ static int path_straight_ahead(const cubic_t *c)
 static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                        const cormp_eval_t *e, traj_terms_t *t)
 {
-    double u_tab[PATH_SAMPLES + 1] = {0}, s_tab[PATH_SAMPLES + 1] = {0};
-    double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
+    double s_tab[PATH_SAMPLES + 1]; /* arc length at u = k / PATH_SAMPLES; filled where it is read */
+    double x, y, dx, dy, ddx, ddy, px, py;
     cubic_t cb;
     cubic_of(e->ctrl_x_m, e->ctrl_y_m, &cb);
     const cormp_lane_t *lt = lane_at(w, e->target_lane_rel);
@@ -343,13 +343,15 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
      * length of 0 skips them below, as for a path that does not move). */
     double path_len = 0.0;
     if (!straight || lane_curved) {
-        for (int k = 0; k <= PATH_SAMPLES; k++) {
+        s_tab[0] = 0.0;
+        px = poly3(cb.cx, 0.0);
+        py = poly3(cb.cy, 0.0);
+        for (int k = 1; k <= PATH_SAMPLES; k++) {
             double u = (double)k / PATH_SAMPLES;
             x = poly3(cb.cx, u);
             y = poly3(cb.cy, u);
-            u_tab[k] = u;
             /* metres: no overflow for hypot() to guard against */
-            s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
+            s_tab[k] = s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
             px = x;
             py = y;
         }
@@ -392,7 +394,8 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
                 if (s < path_len) {
                     double ds = s_tab[seg + 1] - s_tab[seg];
                     double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
-                    u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
+                    double u0 = (double)seg / PATH_SAMPLES, u1 = (double)(seg + 1) / PATH_SAMPLES;
+                    u = u0 + f * (u1 - u0);
                 }
                 if (straight) {
                     x = poly3(cb.cx, u); /* only where it is, for the lane's heading there */
