@@ -324,6 +324,24 @@ static int path_straight_ahead(const cubic_t *c)
            2.0 * fabs(c->cx[2]) + 3.0 * fabs(c->cx[3]) <= 0.5 * c->cx[1];
 }
 
+/* The speed profile at time tt: v0 + a tt kept within [v0, target] (and
+ * >= 0), the acceleration 0 once the speed is held. */
+static void speed_sample(const cormp_eval_t *e, double v0, double vlo, double vhi, double tt, double *v_out,
+                         double *a_out)
+{
+    double v = v0 + e->accel_mps2 * tt;
+    double a = e->accel_mps2;
+    if (v <= vlo || v >= vhi) {
+        v = clampd(v, vlo, vhi);
+        a = tt > 0.0 ? 0.0 : a;
+    }
+    if (v < 0.0) {
+        v = 0.0;
+    }
+    *v_out = v;
+    *a_out = a;
+}
+
 /* Integrate the SM1 terms along one maneuver's path and speed profile. */
 static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                        const cormp_eval_t *e, traj_terms_t *t)
@@ -339,8 +357,8 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     int straight = path_straight_ahead(&cb);
     int lane_curved = lt != NULL && !lane_straight(lt);
     /* A straight path along a straight lane contributes nothing but its
-     * speed profile: no arc-length table, no point on the path (a path
-     * length of 0 skips them below, as for a path that does not move). */
+     * speed profile: no arc-length table, no point on the path (the
+     * speed-only loop below). */
     double path_len = 0.0;
     if (!straight || lane_curved) {
         s_tab[0] = 0.0;
@@ -367,24 +385,25 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     /* Sums in locals: a store through t may alias the doubles read through e,
      * w and bp, which then had to be read again. Same order of additions. */
     double j_a = 0.0, j_sa = 0.0, j_sr = 0.0, j_v = 0.0, j_o = 0.0, a_lat_max = 0.0;
-    /* A straight path along a straight lane: the steering, heading and
-     * lateral terms would be sums of exact zeros, they stay 0. */
-    int geometry = !straight || lane_curved;
-    for (int k = 0; k <= TIME_SAMPLES; k++) {
-        double tt = k * dt;
-        double v = v0 + e->accel_mps2 * tt;
-        double a = e->accel_mps2;
-        if (v <= vlo || v >= vhi) {
-            v = clampd(v, vlo, vhi);
-            a = tt > 0.0 ? 0.0 : a;
+    if (straight && !lane_curved) {
+        /* A straight path along a straight lane: the steering, heading and
+         * lateral terms would be sums of exact zeros, they stay 0, and the
+         * speed profile has a loop of its own (lighter than the one below). */
+        for (int k = 0; k <= TIME_SAMPLES; k++) {
+            double v, a;
+            speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
+            double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
+            j_a += a * a * w_int;
+            j_v += (v - vlim) * (v - vlim) * w_int;
+            s += v * dt;
         }
-        if (v < 0.0) {
-            v = 0.0;
-        }
-        double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
-        j_a += a * a * w_int;
-        j_v += (v - vlim) * (v - vlim) * w_int;
-        if (geometry) {
+    } else {
+        for (int k = 0; k <= TIME_SAMPLES; k++) {
+            double v, a;
+            speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
+            double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
+            j_a += a * a * w_int;
+            j_v += (v - vlim) * (v - vlim) * w_int;
             double kappa = 0.0, heading = 0.0, xx = s;
             if (path_len > 1e-6) {
                 while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
@@ -422,8 +441,8 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
                 a_lat_max = alat;
             }
             delta_prev = delta;
+            s += v * dt;
         }
-        s += v * dt;
     }
     t->j_a = j_a;
     t->j_sa = j_sa;
