@@ -15,7 +15,9 @@
  * while STATUS counts no rejection. The checks below use the core's public
  * bounds (world.h) and give each rejection its reason; after them every
  * converted element also goes through the core's own per-element check
- * (plan.h), so a bound the core adds later cannot be missed here. */
+ * (plan.h), so a bound the core adds later cannot be missed here. Objects,
+ * many per message, are checked by the core's check alone (see
+ * check_object). */
 
 static const char *const k_default_names[CORMP_N_CHANNELS] = {
     "CORMP_EGO", "CORMP_OBJECTS", "CORMP_ROAD", "CORMP_SIGNALS", "CORMP_ROUTE", "CORMP_COMMAND",
@@ -306,46 +308,63 @@ static int check_ego(const cormp_ego_msg_t *m)
     }
 }
 
-static int check_object(const cormp_object_msg_t *o)
+/* Checks one object; a good one is left converted in *d. The core's check
+ * of the converted object is the whole check (the same bounds, and the
+ * reasons in the order used here: not finite, then enum, then range; a
+ * negative class converts to one >= 128), but for the one bound the
+ * conversion hides, a negative id: objects come 32 or more a message, so
+ * they are not checked twice over. */
+static int check_object(const cormp_object_msg_t *o, cormp_object_t *d)
 {
-    const double v[] = {o->x_m, o->y_m, o->heading_rad, o->vx_mps, o->vy_mps,
-                        o->length_m, o->width_m, o->exist_prob, o->pos_std_m};
-    if (!finite_all(v, (int)(sizeof v / sizeof v[0]))) {
-        return CORMP_RX_NOT_FINITE;
-    }
-    if (o->cls < 0 || o->cls >= CORMP_CLASS_COUNT) {
-        return CORMP_RX_ENUM;
-    }
-    if (o->id < 0 || o->length_m <= 0.0 || o->length_m > CORMP_OBJ_LENGTH_MAX_M || o->width_m <= 0.0 ||
-        o->width_m > CORMP_OBJ_WIDTH_MAX_M || o->exist_prob < 0.0 || o->exist_prob > 1.0 || o->pos_std_m < 0.0 ||
-        o->pos_std_m > CORMP_OBJ_POS_STD_MAX_M || fabs(o->x_m) > CORMP_COORD_MAX_M || fabs(o->y_m) > CORMP_COORD_MAX_M ||
-        fabs(o->vx_mps) > CORMP_OBJ_SPEED_MAX_MPS || fabs(o->vy_mps) > CORMP_OBJ_SPEED_MAX_MPS) {
-        return CORMP_RX_RANGE;
-    }
-    {
-        cormp_object_t d;
-        conv_object(o, &d);
-        return core_reason(cormp_object_check(&d));
-    }
+    int r;
+    conv_object(o, d);
+    r = core_reason(cormp_object_check(d));
+    return r == RX_OK && o->id < 0 ? CORMP_RX_RANGE : r;
 }
 
-static int check_objects(const cormp_objects_msg_t *m)
+/* Slots of the id set below: a power of two, twice the capacity, so a
+ * probe always ends at a free slot well before it has seen them all. */
+#define ID_SET_SLOTS (2 * CORMP_MAX_OBJECTS)
+
+/* Whether two of the n ids (each >= 0, n <= CORMP_MAX_OBJECTS) are equal:
+ * an open-addressing set, one pass instead of comparing every pair. */
+static int has_duplicate_id(const cormp_object_msg_t *obj, int n)
 {
-    int i, j, r;
+    int32_t slot[ID_SET_SLOTS];
+    int i, probe;
+    for (i = 0; i < ID_SET_SLOTS; i++) {
+        slot[i] = -1;
+    }
+    for (i = 0; i < n; i++) {
+        int32_t id = obj[i].id;
+        /* multiplicative hashing (2^32 / phi): middle bits of the product */
+        uint32_t h = (((uint32_t)id * 2654435761u) >> 16) & (ID_SET_SLOTS - 1u);
+        for (probe = 0; probe < ID_SET_SLOTS; probe++) {
+            if (slot[h] < 0) {
+                slot[h] = id;
+                break;
+            }
+            if (slot[h] == id) {
+                return 1;
+            }
+            h = (h + 1u) & (ID_SET_SLOTS - 1u);
+        }
+    }
+    return 0;
+}
+
+/* The objects are converted into conv[] on the way (the core's own check
+ * needs them so), and an accepted list is taken from there. */
+static int check_objects(const cormp_objects_msg_t *m, cormp_object_t conv[CORMP_MAX_OBJECTS])
+{
+    int i, r;
     for (i = 0; i < m->n_obj; i++) {
-        r = check_object(&m->obj[i]);
+        r = check_object(&m->obj[i], &conv[i]);
         if (r != RX_OK) {
             return r;
         }
     }
-    for (i = 0; i < m->n_obj; i++) {
-        for (j = i + 1; j < m->n_obj; j++) {
-            if (m->obj[i].id == m->obj[j].id) {
-                return CORMP_RX_DUPLICATE_ID;
-            }
-        }
-    }
-    return RX_OK;
+    return has_duplicate_id(m->obj, m->n_obj) ? CORMP_RX_DUPLICATE_ID : RX_OK;
 }
 
 static int check_lane(const cormp_lane_msg_t *l)
@@ -488,12 +507,15 @@ static void take_ego(cormp_adapter_t *ad, const cormp_ego_msg_t *m)
     ad->odom_yaw_rad = m->odom_yaw_rad;
 }
 
+/* The object and lane slots from n_obj / n_lane on are kept zero (from
+ * init on), so the world gets only the used ones copied: a new list clears
+ * the slots the previous one used beyond it, not the whole array. */
 static void take_objects(cormp_adapter_t *ad, const cormp_objects_msg_t *m)
 {
-    int i;
-    memset(ad->obj, 0, sizeof ad->obj);
-    for (i = 0; i < m->n_obj; i++) {
-        conv_object(&m->obj[i], &ad->obj[i]);
+    /* converted by check_objects */
+    memcpy(ad->obj, ad->obj_in, (size_t)m->n_obj * sizeof ad->obj[0]);
+    if (ad->n_obj > m->n_obj) {
+        memset(&ad->obj[m->n_obj], 0, (size_t)(ad->n_obj - m->n_obj) * sizeof ad->obj[0]);
     }
     ad->n_obj = (uint16_t)m->n_obj;
 }
@@ -501,9 +523,11 @@ static void take_objects(cormp_adapter_t *ad, const cormp_objects_msg_t *m)
 static void take_road(cormp_adapter_t *ad, const cormp_road_msg_t *m)
 {
     int i;
-    memset(ad->lane, 0, sizeof ad->lane);
     for (i = 0; i < m->n_lane; i++) {
         conv_lane(&m->lane[i], &ad->lane[i]);
+    }
+    if (ad->n_lane > m->n_lane) {
+        memset(&ad->lane[m->n_lane], 0, (size_t)(ad->n_lane - m->n_lane) * sizeof ad->lane[0]);
     }
     ad->n_lane = (uint16_t)m->n_lane;
 }
@@ -663,13 +687,13 @@ static int decode_channel(cormp_adapter_t *ad, int ch, const void *data, int len
     return RX_OK;
 }
 
-static int check_content(const cormp_adapter_t *ad, int ch)
+static int check_content(cormp_adapter_t *ad, int ch)
 {
     switch (ch) {
     case CORMP_CH_EGO:
         return check_ego(&ad->scratch.ego);
     case CORMP_CH_OBJECTS:
-        return check_objects(&ad->scratch.objects);
+        return check_objects(&ad->scratch.objects, ad->obj_in);
     case CORMP_CH_ROAD:
         return check_road(&ad->scratch.road);
     case CORMP_CH_SIGNALS:
@@ -890,12 +914,14 @@ cormp_status_t cormp_adapter_build_world(const cormp_adapter_t *ad, int64_t now_
     if (use[CORMP_CH_EGO]) {
         world->ego = ad->ego;
     }
+    /* The unused slots are zero in the adapter (take_objects, take_road)
+     * as in the zeroed world: only the used ones are copied. */
     if (use[CORMP_CH_OBJECTS]) {
-        memcpy(world->obj, ad->obj, sizeof world->obj);
+        memcpy(world->obj, ad->obj, (size_t)ad->n_obj * sizeof world->obj[0]);
         world->n_obj = ad->n_obj;
     }
     if (use[CORMP_CH_ROAD]) {
-        memcpy(world->lane, ad->lane, sizeof world->lane);
+        memcpy(world->lane, ad->lane, (size_t)ad->n_lane * sizeof world->lane[0]);
         world->n_lane = ad->n_lane;
     }
     if (use[CORMP_CH_SIGNALS]) {

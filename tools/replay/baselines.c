@@ -48,11 +48,19 @@ static double clampd(double x, double lo, double hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, int has_lead, double v_lead,
-                       double s)
+/* IDM's free-road term (v / v0)^delta: its one pow(), the same for every
+ * vehicle at one speed in one lane, so MOBIL computes it once for each. */
+static double idm_free(const cormp_baseline_params_t *p, double v, double v0)
 {
     double vv = v > 0.0 ? v : 0.0;
-    double free_term = v0 > 0.1 ? pow(vv / v0, p->idm_delta) : 1.0;
+    return v0 > 0.1 ? pow(vv / v0, p->idm_delta) : 1.0;
+}
+
+/* IDM with the free-road term of (v, v0) given. */
+static double idm_accel_free(const cormp_baseline_params_t *p, double free_term, double v, int has_lead,
+                             double v_lead, double s)
+{
+    double vv = v > 0.0 ? v : 0.0;
     double inter = 0.0;
     if (has_lead) {
         double dv = vv - v_lead;
@@ -64,6 +72,12 @@ double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, in
         inter = (s_star / ss) * (s_star / ss);
     }
     return p->idm_a_mps2 * (1.0 - free_term - inter);
+}
+
+double cormp_idm_accel(const cormp_baseline_params_t *p, double v, double v0, int has_lead, double v_lead,
+                       double s)
+{
+    return idm_accel_free(p, idm_free(p, v, v0), v, has_lead, v_lead, s);
 }
 
 static const cormp_lane_t *lane_at(const cormp_world_t *w, int rel)
@@ -93,6 +107,15 @@ static double lane_heading(const cormp_lane_t *l, double x)
     return atan_or_zero(l->c[1] + x * (2.0 * l->c[2] + x * 3.0 * l->c[3]));
 }
 
+/* A lane whose heading is +-0 everywhere (only c0 set): its J_O share is
+ * zero, and a zero of either sign gives the same squared difference. Its
+ * y(x) is c0 + (+-0): c0 itself but for the sign of a zero, which a
+ * distance's fabs() does not see. */
+static int lane_straight(const cormp_lane_t *l)
+{
+    return l->c[1] == 0.0 && l->c[2] == 0.0 && l->c[3] == 0.0;
+}
+
 /* Nearest vehicle ahead of and behind the ego in one lane (ego frame). */
 typedef struct {
     int has_lead, has_follow;
@@ -109,12 +132,14 @@ static void neighbours(const cormp_world_t *w, const cormp_params_t *cp, const c
     nb->follow_front_x = 0.0;
     nb->follow_v = 0.0;
     uint16_t n = w->n_obj <= CORMP_MAX_OBJECTS ? w->n_obj : CORMP_MAX_OBJECTS;
+    int straight = lane_straight(l);
     for (uint16_t i = 0; i < n; i++) {
         const cormp_object_t *o = &w->obj[i];
         if (o->exist_prob < cp->min_exist_prob) {
             continue;
         }
-        if (fabs(o->y_m - lane_y(l, o->x_m)) > 0.5 * l->width_m) {
+        double y_lane = straight ? l->c[0] : lane_y(l, o->x_m);
+        if (fabs(o->y_m - y_lane) > 0.5 * l->width_m) {
             continue;
         }
         if (o->x_m >= 0.0) {
@@ -135,10 +160,19 @@ static void neighbours(const cormp_world_t *w, const cormp_params_t *cp, const c
     }
 }
 
-/* MOBIL incentive of changing from lane 0 (l0, its neighbours n0) to lane rel; returns 0 and sets
+/* What MOBIL needs of the ego's own lane, the same for both candidates. */
+typedef struct {
+    const cormp_lane_t *l0;
+    lane_nb_t n0;
+    double a_keep;    /* the ego's IDM acceleration if it stays */
+    double free_ego;  /* its free-road term in lane 0 */
+    double d_o;       /* the old follower's gain if the ego leaves (0 without one) */
+} mobil_own_t;
+
+/* MOBIL incentive of changing from lane 0 to lane rel; returns 0 and sets
  * *incentive if the change is safe, -1 if it is not (or the lane is missing). */
 static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
-                           const cormp_lane_t *l0, const lane_nb_t *n0, int rel, double *incentive, double *a_new)
+                           const mobil_own_t *own, int rel, double *incentive, double *a_new)
 {
     const cormp_lane_t *lt = lane_at(w, rel);
     if (lt == NULL) {
@@ -148,31 +182,27 @@ static int mobil_incentive(const cormp_baseline_params_t *bp, const cormp_params
     neighbours(w, cp, lt, &nt);
     double v = w->ego.speed_mps;
     double half = 0.5 * w->ego.length_m;
-    double a_c = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0->has_lead, n0->lead_v, n0->lead_rear_x - half);
-    double at_c = cormp_idm_accel(bp, v, lt->speed_limit_mps, nt.has_lead, nt.lead_v, nt.lead_rear_x - half);
+    double a_c = own->a_keep;
+    /* equal desired speeds give the same pow() */
+    double free_t =
+        lt->speed_limit_mps == own->l0->speed_limit_mps ? own->free_ego : idm_free(bp, v, lt->speed_limit_mps);
+    double at_c = idm_accel_free(bp, free_t, v, nt.has_lead, nt.lead_v, nt.lead_rear_x - half);
     /* Physical room in the target lane. */
     if ((nt.has_lead && nt.lead_rear_x - half <= 0.0) || (nt.has_follow && -half - nt.follow_front_x <= 0.0)) {
         return -1;
     }
-    double d_n = 0.0, d_o = 0.0;
+    double d_n = 0.0;
     if (nt.has_follow) {
         double vn = nt.follow_v;
-        double a_n = cormp_idm_accel(bp, vn, lt->speed_limit_mps, nt.has_lead, nt.lead_v,
-                                     nt.lead_rear_x - nt.follow_front_x);
-        double at_n = cormp_idm_accel(bp, vn, lt->speed_limit_mps, 1, v, -half - nt.follow_front_x);
+        double free_n = idm_free(bp, vn, lt->speed_limit_mps);
+        double a_n = idm_accel_free(bp, free_n, vn, nt.has_lead, nt.lead_v, nt.lead_rear_x - nt.follow_front_x);
+        double at_n = idm_accel_free(bp, free_n, vn, 1, v, -half - nt.follow_front_x);
         if (at_n < -bp->mobil_b_safe_mps2) {
             return -1;
         }
         d_n = at_n - a_n;
     }
-    if (n0->has_follow) {
-        double vo = n0->follow_v;
-        double a_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, 1, v, -half - n0->follow_front_x);
-        double at_o = cormp_idm_accel(bp, vo, l0->speed_limit_mps, n0->has_lead, n0->lead_v,
-                                      n0->lead_rear_x - n0->follow_front_x);
-        d_o = at_o - a_o;
-    }
-    *incentive = at_c - a_c + bp->mobil_p * (d_n + d_o);
+    *incentive = at_c - a_c + bp->mobil_p * (d_n + own->d_o);
     *a_new = at_c;
     return 0;
 }
@@ -189,19 +219,30 @@ static void fallback_decision(const cormp_output_t *out, cormp_baseline_decision
 static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                       const cormp_output_t *out, cormp_baseline_decision_t *d)
 {
-    const cormp_lane_t *l0 = lane_at(w, 0);
-    if (l0 == NULL) {
+    mobil_own_t own;
+    own.l0 = lane_at(w, 0);
+    if (own.l0 == NULL) {
         fallback_decision(out, d);
         return;
     }
+    const cormp_lane_t *l0 = own.l0;
     double v = w->ego.speed_mps;
-    lane_nb_t n0;
-    neighbours(w, cp, l0, &n0);
-    double a_keep = cormp_idm_accel(bp, v, l0->speed_limit_mps, n0.has_lead, n0.lead_v,
-                                    n0.lead_rear_x - 0.5 * w->ego.length_m);
+    double half = 0.5 * w->ego.length_m;
+    neighbours(w, cp, l0, &own.n0);
+    own.free_ego = idm_free(bp, v, l0->speed_limit_mps);
+    own.a_keep = idm_accel_free(bp, own.free_ego, v, own.n0.has_lead, own.n0.lead_v, own.n0.lead_rear_x - half);
+    own.d_o = 0.0;
+    if (own.n0.has_follow && (out->eval[CORMP_M_CLL].feasible || out->eval[CORMP_M_CLR].feasible)) {
+        double vo = own.n0.follow_v;
+        double free_o = idm_free(bp, vo, l0->speed_limit_mps);
+        double a_o = idm_accel_free(bp, free_o, vo, 1, v, -half - own.n0.follow_front_x);
+        double at_o = idm_accel_free(bp, free_o, vo, own.n0.has_lead, own.n0.lead_v,
+                                     own.n0.lead_rear_x - own.n0.follow_front_x);
+        own.d_o = at_o - a_o;
+    }
     double best = bp->mobil_a_th_mps2;
     int best_m = -1;
-    double a_cmd = a_keep;
+    double a_cmd = own.a_keep;
     double v0 = l0->speed_limit_mps;
     static const int cand[2] = {CORMP_M_CLL, CORMP_M_CLR};
     for (int k = 0; k < 2; k++) {
@@ -211,7 +252,7 @@ static void run_mobil(const cormp_baseline_params_t *bp, const cormp_params_t *c
         }
         double inc = 0.0, a_new = 0.0;
         int rel = m == CORMP_M_CLL ? 1 : -1;
-        if (mobil_incentive(bp, cp, w, l0, &n0, rel, &inc, &a_new) < 0) {
+        if (mobil_incentive(bp, cp, w, &own, rel, &inc, &a_new) < 0) {
             continue;
         }
         if (inc > best + TIE_EPS) {
@@ -270,28 +311,69 @@ typedef struct {
     double a_lat_max;
 } traj_terms_t;
 
+/* The path keeps its y (the lateral coefficients are +-0, so y' and y''
+ * are +-0 at every u) and moves forward at every u: x' = c1 + u (2 c2 +
+ * 3 u c3) with |2 c2| + |3 c3| at most half of c1 > 0 stays positive
+ * whatever the rounding. Its curvature is then +-0 and its heading +-0 (the
+ * atan2 shortcut) at every sample: the steering terms, the lateral
+ * acceleration and the path's share of J_O are zero. A keep-lane path of a
+ * centred ego is one (its control points are 0, D/3, 2D/3, D along x). */
+static int path_straight_ahead(const cubic_t *c)
+{
+    return c->cy[1] == 0.0 && c->cy[2] == 0.0 && c->cy[3] == 0.0 && c->cx[1] > 0.0 &&
+           2.0 * fabs(c->cx[2]) + 3.0 * fabs(c->cx[3]) <= 0.5 * c->cx[1];
+}
+
+/* The speed profile at time tt: v0 + a tt kept within [v0, target] (and
+ * >= 0), the acceleration 0 once the speed is held. */
+static void speed_sample(const cormp_eval_t *e, double v0, double vlo, double vhi, double tt, double *v_out,
+                         double *a_out)
+{
+    double v = v0 + e->accel_mps2 * tt;
+    double a = e->accel_mps2;
+    if (v <= vlo || v >= vhi) {
+        v = clampd(v, vlo, vhi);
+        a = tt > 0.0 ? 0.0 : a;
+    }
+    if (v < 0.0) {
+        v = 0.0;
+    }
+    *v_out = v;
+    *a_out = a;
+}
+
 /* Integrate the SM1 terms along one maneuver's path and speed profile. */
 static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                        const cormp_eval_t *e, traj_terms_t *t)
 {
-    double u_tab[PATH_SAMPLES + 1] = {0}, s_tab[PATH_SAMPLES + 1] = {0};
-    double x, y, dx, dy, ddx, ddy, px = 0.0, py = 0.0;
+    double s_tab[PATH_SAMPLES + 1]; /* arc length at u = k / PATH_SAMPLES; filled where it is read */
+    double x, y, dx, dy, ddx, ddy, px, py;
     cubic_t cb;
     cubic_of(e->ctrl_x_m, e->ctrl_y_m, &cb);
-    for (int k = 0; k <= PATH_SAMPLES; k++) {
-        double u = (double)k / PATH_SAMPLES;
-        x = poly3(cb.cx, u);
-        y = poly3(cb.cy, u);
-        u_tab[k] = u;
-        /* metres: no overflow for hypot() to guard against */
-        s_tab[k] = k == 0 ? 0.0 : s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
-        px = x;
-        py = y;
-    }
-    double path_len = s_tab[PATH_SAMPLES];
     const cormp_lane_t *lt = lane_at(w, e->target_lane_rel);
     if (lt == NULL) {
         lt = lane_at(w, 0);
+    }
+    int straight = path_straight_ahead(&cb);
+    int lane_curved = lt != NULL && !lane_straight(lt);
+    /* A straight path along a straight lane contributes nothing but its
+     * speed profile: no arc-length table, no point on the path (the
+     * speed-only loop below). */
+    double path_len = 0.0;
+    if (!straight || lane_curved) {
+        s_tab[0] = 0.0;
+        px = poly3(cb.cx, 0.0);
+        py = poly3(cb.cy, 0.0);
+        for (int k = 1; k <= PATH_SAMPLES; k++) {
+            double u = (double)k / PATH_SAMPLES;
+            x = poly3(cb.cx, u);
+            y = poly3(cb.cy, u);
+            /* metres: no overflow for hypot() to guard against */
+            s_tab[k] = s_tab[k - 1] + sqrt((x - px) * (x - px) + (y - py) * (y - py));
+            px = x;
+            py = y;
+        }
+        path_len = s_tab[PATH_SAMPLES];
     }
     double vlim = lt != NULL ? lt->speed_limit_mps : 0.0;
     double v0 = w->ego.speed_mps;
@@ -300,56 +382,74 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
     double dt = cp->horizon_s / TIME_SAMPLES;
     double s = 0.0, delta_prev = 0.0;
     int seg = 0;
-    t->j_a = t->j_sa = t->j_sr = t->j_l = t->j_v = t->j_o = 0.0;
-    t->a_lat_max = 0.0;
-    for (int k = 0; k <= TIME_SAMPLES; k++) {
-        double tt = k * dt;
-        double v = v0 + e->accel_mps2 * tt;
-        double a = e->accel_mps2;
-        if (v <= vlo || v >= vhi) {
-            v = clampd(v, vlo, vhi);
-            a = tt > 0.0 ? 0.0 : a;
+    /* Sums in locals: a store through t may alias the doubles read through e,
+     * w and bp, which then had to be read again. Same order of additions. */
+    double j_a = 0.0, j_sa = 0.0, j_sr = 0.0, j_v = 0.0, j_o = 0.0, a_lat_max = 0.0;
+    if (straight && !lane_curved) {
+        /* A straight path along a straight lane: the steering, heading and
+         * lateral terms would be sums of exact zeros, they stay 0, and the
+         * speed profile has a loop of its own (lighter than the one below). */
+        for (int k = 0; k <= TIME_SAMPLES; k++) {
+            double v, a;
+            speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
+            double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
+            j_a += a * a * w_int;
+            j_v += (v - vlim) * (v - vlim) * w_int;
+            s += v * dt;
         }
-        if (v < 0.0) {
-            v = 0.0;
-        }
-        double kappa = 0.0, heading = 0.0, xx = s;
-        if (path_len > 1e-6) {
-            while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
-                seg++;
+    } else {
+        for (int k = 0; k <= TIME_SAMPLES; k++) {
+            double v, a;
+            speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
+            double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
+            j_a += a * a * w_int;
+            j_v += (v - vlim) * (v - vlim) * w_int;
+            double kappa = 0.0, heading = 0.0, xx = s;
+            if (path_len > 1e-6) {
+                while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
+                    seg++;
+                }
+                double u = 1.0;
+                if (s < path_len) {
+                    double ds = s_tab[seg + 1] - s_tab[seg];
+                    double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
+                    double u0 = (double)seg / PATH_SAMPLES, u1 = (double)(seg + 1) / PATH_SAMPLES;
+                    u = u0 + f * (u1 - u0);
+                }
+                if (straight) {
+                    x = poly3(cb.cx, u); /* only where it is, for the lane's heading there */
+                } else {
+                    cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
+                    double sp2 = dx * dx + dy * dy;
+                    if (sp2 > 1e-12) {
+                        kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
+                        heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
+                    }
+                }
+                xx = x + (s > path_len ? s - path_len : 0.0);
             }
-            double u = 1.0;
-            if (s < path_len) {
-                double ds = s_tab[seg + 1] - s_tab[seg];
-                double f = ds > 1e-12 ? (s - s_tab[seg]) / ds : 0.0;
-                u = u_tab[seg] + f * (u_tab[seg + 1] - u_tab[seg]);
+            double delta = atan_or_zero(bp->wheelbase_m * kappa);
+            double lane_h = lane_curved ? lane_heading(lt, xx) : 0.0;
+            j_sa += delta * delta * w_int;
+            if (k > 0) {
+                double rate = (delta - delta_prev) / dt;
+                j_sr += rate * rate * dt;
             }
-            cubic_eval(&cb, u, &x, &y, &dx, &dy, &ddx, &ddy);
-            double sp2 = dx * dx + dy * dy;
-            if (sp2 > 1e-12) {
-                kappa = s < path_len ? (dx * ddy - dy * ddx) / (sp2 * sqrt(sp2)) : 0.0;
-                heading = dy == 0.0 && dx > 0.0 ? dy : atan2(dy, dx); /* atan2(+-0, x > 0) is +-0 */
+            j_o += (heading - lane_h) * (heading - lane_h) * w_int;
+            double alat = fabs(v * v * kappa);
+            if (alat > a_lat_max) {
+                a_lat_max = alat;
             }
-            xx = x + (s > path_len ? s - path_len : 0.0);
+            delta_prev = delta;
+            s += v * dt;
         }
-        double delta = atan_or_zero(bp->wheelbase_m * kappa);
-        double lane_h = lt != NULL ? lane_heading(lt, xx) : 0.0;
-        double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
-        t->j_a += a * a * w_int;
-        t->j_sa += delta * delta * w_int;
-        if (k > 0) {
-            double rate = (delta - delta_prev) / dt;
-            t->j_sr += rate * rate * dt;
-        }
-        t->j_v += (v - vlim) * (v - vlim) * w_int;
-        t->j_o += (heading - lane_h) * (heading - lane_h) * w_int;
-        double alat = fabs(v * v * kappa);
-        if (alat > t->a_lat_max) {
-            t->a_lat_max = alat;
-        }
-        delta_prev = delta;
-        s += v * dt;
     }
+    t->j_a = j_a;
+    t->j_sa = j_sa;
+    t->j_sr = j_sr;
+    t->j_v = j_v;
+    t->j_o = j_o;
+    t->a_lat_max = a_lat_max;
     t->j_l = e->end_s_m > 0.0 ? e->end_s_m : s;
 }
 
