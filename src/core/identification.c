@@ -293,9 +293,11 @@ static void path_tangents(const path_t *pa, double tx[PATH_TAB], double ty[PATH_
  * footprints have. (tx, ty): the tangent of the path table's segment that
  * holds the ego's s at sample k, the same for every object (the caller
  * computes the segments' tangents once). Returns the larger of this
- * clearance and latc_ax, the clearance along the ego frame's y. */
+ * clearance and latc_ax, the clearance along the ego frame's y; or, when
+ * that is below `below` (a caller that only needs to know that: -1e300
+ * for the exact value), a value below `below`. */
 static double normal_clearance(const cormp_pred_t *pr, const cormp_traj_t *tr, int n, int k, double tx, double ty,
-                               double hw_e, double lon_m, double latc_ax)
+                               double hw_e, double lon_m, double latc_ax, double below)
 {
     double dn = fabs((pr->y[k] - tr->y[k]) * tx - (pr->x[k] - tr->s[k]) * ty);
     double hl = pr->hl + lon_m;
@@ -305,6 +307,11 @@ static double normal_clearance(const cormp_pred_t *pr, const cormp_traj_t *tr, i
         /* the direction of motion can only widen ext: no larger than latc_ax
          * either way, and the result is max(latc_ax, clearance) */
         return latc_ax;
+    }
+    if (dn - ext - hw_e < below) {
+        /* the result is at most this: below `below` whatever the direction
+         * of motion adds, which is all the caller asks then */
+        return dn - ext - hw_e;
     }
     if (k0 >= 0) {
         double mx = pr->x[k0 + 1] - pr->x[k0], my = pr->y[k0 + 1] - pr->y[k0];
@@ -1435,8 +1442,10 @@ static int rule_objects(const cormp_params_t *p, const cormp_world_t *w, cormp_s
                     path_tangents(&path, seg_tx, seg_ty);
                     seg_ok = 1;
                 }
+                /* With a meeting point latc only counts through latc < lat_m
+                 * (lat_meet and mu_lat do not take it): below lat_m is enough */
                 latc = normal_clearance(pr, tr, n, k, seg_tx[seg], seg_ty[seg], 0.5 * w->ego.width_m,
-                                        p->inflate_lon_m + unc, latc_ax);
+                                        p->inflate_lon_m + unc, latc_ax, meet ? lat_m : -1e300);
                 if (!meet) {
                     lat_meet = latc;
                     mu_lat = mu_lat_of(lat_meet - ulat, p->safe_lat_m);
