@@ -170,10 +170,30 @@ static void path_table(path_t *pa, double s_max)
         }
         memcpy(pa->tab, ys, sizeof ys);
     }
-    lo = hi = pa->tab[0];
-    for (j = 1; j <= PATH_TAB; j++) {
-        lo = cormp_min(lo, pa->tab[j]);
-        hi = cormp_max(hi, pa->tab[j]);
+    {
+        /* in four interleaved chains (independent, so they go in parallel:
+         * one chain of 32 dependent min/max was a wait on every step); every
+         * use of the bounds adds or subtracts another value, compares, or
+         * takes their difference, so which of -0 and +0 a bound of 0 comes
+         * out as makes no difference */
+        double l4[4], h4[4];
+        l4[0] = l4[1] = l4[2] = l4[3] = h4[0] = h4[1] = h4[2] = h4[3] = pa->tab[0];
+        for (j = 1; j + 3 <= PATH_TAB; j += 4) {
+            l4[0] = cormp_min(l4[0], pa->tab[j]);
+            h4[0] = cormp_max(h4[0], pa->tab[j]);
+            l4[1] = cormp_min(l4[1], pa->tab[j + 1]);
+            h4[1] = cormp_max(h4[1], pa->tab[j + 1]);
+            l4[2] = cormp_min(l4[2], pa->tab[j + 2]);
+            h4[2] = cormp_max(h4[2], pa->tab[j + 2]);
+            l4[3] = cormp_min(l4[3], pa->tab[j + 3]);
+            h4[3] = cormp_max(h4[3], pa->tab[j + 3]);
+        }
+        for (; j <= PATH_TAB; j++) {
+            l4[0] = cormp_min(l4[0], pa->tab[j]);
+            h4[0] = cormp_max(h4[0], pa->tab[j]);
+        }
+        lo = cormp_min(cormp_min(l4[0], l4[1]), cormp_min(l4[2], l4[3]));
+        hi = cormp_max(cormp_max(h4[0], h4[1]), cormp_max(h4[2], h4[3]));
     }
     pa->lo = lo;
     pa->hi = hi;
@@ -1040,8 +1060,18 @@ static int rule_speed(const cormp_params_t *p, const cormp_world_t *w, const cor
     /* At or below the lowest limit of any lane all along (the usual case):
      * no sample can be over its lane's limit (a NaN sample is never over it,
      * here or below). */
-    for (k = 0; k < n; k++) {
-        v_top = tr->v[k] > v_top ? tr->v[k] : v_top;
+    {
+        /* two interleaved chains (independent: in parallel), each skipping a
+         * NaN as one chain would; the test below is the same for -0 and +0 */
+        double v_odd = -1e300;
+        for (k = 0; k + 1 < n; k += 2) {
+            v_top = tr->v[k] > v_top ? tr->v[k] : v_top;
+            v_odd = tr->v[k + 1] > v_odd ? tr->v[k + 1] : v_odd;
+        }
+        if (k < n) {
+            v_top = tr->v[k] > v_top ? tr->v[k] : v_top;
+        }
+        v_top = v_odd > v_top ? v_odd : v_top;
     }
     for (k = 0; k < (int)w->n_lane; k++) {
         double lim = w->lane[k].speed_limit_mps + p->speed_tol_mps + 1e-9;
