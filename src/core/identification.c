@@ -623,6 +623,22 @@ static void integrate2(const cormp_params_t *p, const cormp_world_t *w, const co
     (void)integ_finish(&ib, n, NULL);
 }
 
+/* Three profiles side by side (KLA, KLD and STOP's first integration);
+ * returns the third's stopping position. */
+static double integrate3(const cormp_params_t *p, const cormp_scene_t *sc, int n, integ_t *ia, integ_t *ib,
+                         integ_t *ic, int *kls_same_a)
+{
+    int k;
+    for (k = 0; k < n - 1; k++) {
+        integ_step(p, sc, ia, k);
+        integ_step(p, sc, ib, k);
+        integ_step(p, sc, ic, k);
+    }
+    (void)integ_finish(ia, n, kls_same_a);
+    (void)integ_finish(ib, n, NULL);
+    return integ_finish(ic, n, NULL);
+}
+
 /* Nearest stop point for the front bumper (ego frame x), CORMP_FAR if none. */
 static double stop_point(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc)
 {
@@ -818,51 +834,78 @@ static void build_begin(const cormp_params_t *p, const cormp_world_t *w, cormp_s
     }
 }
 
+/* STOP's deceleration before its first integration: stop_decel_mps2
+ * without a stop point (returns 0), else the first guess for stopping
+ * within d (returned in *d_out, the distance of the stop point from the
+ * ego's front). */
+static int stop_begin(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, build_t *b,
+                      double *d_out)
+{
+    double v0 = w->ego.speed_mps;
+    double hx_e = 0.5 * w->ego.length_m;
+    double xs = stop_point(p, w, sc);
+    double d, a0;
+    int it;
+    if (xs >= CORMP_FAR) {
+        b->pf.b_stop = p->stop_decel_mps2;
+        return 0;
+    }
+    d = xs - hx_e;
+    a0 = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
+    b->pf.b_stop = d > 0.05 ? v0 * v0 / (2.0 * d) : -p->a_min_mps2;
+    /* first guess with the jerk-limited ramp: reaching -b from a0 takes
+     * t_r = (a0 + b) / |jerk_min|, about v t_r / 2 of extra distance */
+    for (it = 0; it < 2 && d > 0.05; it++) {
+        double tr_s = cormp_max(0.0, a0 + b->pf.b_stop) / -p->jerk_min_mps3;
+        double d_eff = cormp_max(d - 0.5 * v0 * tr_s, 0.25 * d);
+        b->pf.b_stop = v0 * v0 / (2.0 * d_eff);
+    }
+    b->pf.b_stop = cormp_min(b->pf.b_stop, -p->a_min_mps2);
+    *d_out = d;
+    return 1;
+}
+
+/* STOP with a stop point at d, after its first integration (end0, where it
+ * stops): the deceleration raised until it stops within d, or dyn_fail. */
+static void stop_fit(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, build_t *b, double d,
+                     double end0)
+{
+    cormp_traj_t *tr = &sc->traj[CORMP_M_STOP];
+    int n = (int)sc->n_samples, it;
+    double v0 = w->ego.speed_mps;
+    for (it = 0; it < CORMP_STOP_ITER; it++) {
+        double end = it == 0 ? end0 : integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
+        if (end <= d + 0.05 || d <= 0.05) {
+            break;
+        }
+        if (b->pf.b_stop >= -p->a_min_mps2) {
+            tr->dyn_fail = 1;
+            break;
+        }
+        /* overshoot: scale by the ratio of distances (plus a step) */
+        b->pf.b_stop = cormp_min(-p->a_min_mps2, b->pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
+    }
+    if (it == CORMP_STOP_ITER) {
+        double end = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
+        tr->dyn_fail = (uint8_t)(end > d + 0.05);
+    }
+    if (d <= 0.05 && v0 > 0.1) {
+        tr->dyn_fail = 1; /* already at or past the stop point while moving */
+    }
+}
+
 /* The speed profile of one maneuver (STOP's fitted to its stop point). */
 static void build_profile(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, build_t *b)
 {
     cormp_traj_t *tr = &sc->traj[m];
     int n = (int)sc->n_samples;
-    double v0 = w->ego.speed_mps;
-    double hx_e = 0.5 * w->ego.length_m;
 
     if (m == CORMP_M_STOP) {
-        double xs = stop_point(p, w, sc);
-        if (xs >= CORMP_FAR) {
-            b->pf.b_stop = p->stop_decel_mps2;
-            (void)integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
-        } else {
-            double d = xs - hx_e;
-            int it;
-            double a0 = cormp_clamp(w->ego.accel_mps2, p->a_min_mps2, p->a_max_mps2);
-            b->pf.b_stop = d > 0.05 ? v0 * v0 / (2.0 * d) : -p->a_min_mps2;
-            /* first guess with the jerk-limited ramp: reaching -b from a0 takes
-             * t_r = (a0 + b) / |jerk_min|, about v t_r / 2 of extra distance */
-            for (it = 0; it < 2 && d > 0.05; it++) {
-                double tr_s = cormp_max(0.0, a0 + b->pf.b_stop) / -p->jerk_min_mps3;
-                double d_eff = cormp_max(d - 0.5 * v0 * tr_s, 0.25 * d);
-                b->pf.b_stop = v0 * v0 / (2.0 * d_eff);
-            }
-            b->pf.b_stop = cormp_min(b->pf.b_stop, -p->a_min_mps2);
-            for (it = 0; it < CORMP_STOP_ITER; it++) {
-                double end = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
-                if (end <= d + 0.05 || d <= 0.05) {
-                    break;
-                }
-                if (b->pf.b_stop >= -p->a_min_mps2) {
-                    tr->dyn_fail = 1;
-                    break;
-                }
-                /* overshoot: scale by the ratio of distances (plus a step) */
-                b->pf.b_stop = cormp_min(-p->a_min_mps2, b->pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
-            }
-            if (it == CORMP_STOP_ITER) {
-                double end = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
-                tr->dyn_fail = (uint8_t)(end > d + 0.05);
-            }
-            if (d <= 0.05 && v0 > 0.1) {
-                tr->dyn_fail = 1; /* already at or past the stop point while moving */
-            }
+        double d = 0.0;
+        int point = stop_begin(p, w, sc, b, &d);
+        double end0 = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
+        if (point) {
+            stop_fit(p, w, sc, b, d, end0);
         }
     } else {
         int kls_same = 0;
@@ -871,7 +914,6 @@ static void build_profile(const cormp_params_t *p, const cormp_world_t *w, cormp
             sc->kls_is_kla = (uint8_t)kls_same;
         }
     }
-
 }
 
 /* The path from the profile's transition distance, its samples, lanes and
@@ -988,6 +1030,34 @@ static void build_pair(const cormp_params_t *p, const cormp_world_t *w, cormp_sc
     }
     build_end(p, w, sc, m_a, target_a, t_lat_s, &a);
     build_end(p, w, sc, m_b, target_b, t_lat_s, &b);
+}
+
+/* KLA, KLD and STOP built together on the ego's lane: the three profiles
+ * integrated side by side (STOP's first integration; it goes on alone when
+ * it has to fit a stop point), the same results as one after the other. */
+static void build_keep_lane(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int target,
+                            double t_lat_s)
+{
+    build_t a, b, c;
+    integ_t ia, ib, ic;
+    int kls_same = 0, point;
+    double d = 0.0, end0;
+    const int n = (int)sc->n_samples;
+    build_begin(p, w, sc, CORMP_M_KLA, target, t_lat_s, &a);
+    build_begin(p, w, sc, CORMP_M_KLD, target, t_lat_s, &b);
+    build_begin(p, w, sc, CORMP_M_STOP, target, t_lat_s, &c);
+    point = stop_begin(p, w, sc, &c, &d);
+    integ_init(&ia, p, w, &sc->traj[CORMP_M_KLA], &a.pf, &a.path, a.idx, a.nc);
+    integ_init(&ib, p, w, &sc->traj[CORMP_M_KLD], &b.pf, &b.path, b.idx, b.nc);
+    integ_init(&ic, p, w, &sc->traj[CORMP_M_STOP], &c.pf, &c.path, c.idx, c.nc);
+    end0 = integrate3(p, sc, n, &ia, &ib, &ic, &kls_same);
+    sc->kls_is_kla = (uint8_t)kls_same;
+    if (point) {
+        stop_fit(p, w, sc, &c, d, end0);
+    }
+    build_end(p, w, sc, CORMP_M_KLA, target, t_lat_s, &a);
+    build_end(p, w, sc, CORMP_M_KLD, target, t_lat_s, &b);
+    build_end(p, w, sc, CORMP_M_STOP, target, t_lat_s, &c);
 }
 
 /* ---- feasibility rules ---- */
@@ -1638,14 +1708,16 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
         /* built with CLL's or KLA's, from the same inputs */
     } else {
         const double t_lat = lat != NULL ? lat->t_lat_s : p->lc_duration_s;
-        /* CLR is built with CLL and KLD with KLA when both are built this
-         * cycle (each pair on inputs that do not depend on the other's
-         * identification; STOP fits its profile alone) */
-        int m_b = m == CORMP_M_CLL ? CORMP_M_CLR : (m == CORMP_M_KLA ? CORMP_M_KLD : -1);
-        int target_b = m_b >= 0 ? target_of(sc, w, m_b) : -1;
-        if (target_b >= 0) {
-            build_pair(p, w, sc, m, target, m_b, target_b, t_lat);
-            sc->built[m_b] = 1;
+        /* CLR is built with CLL, and KLD and STOP with KLA (on inputs that
+         * do not depend on the others' identification) */
+        int target_b = m == CORMP_M_CLL ? target_of(sc, w, CORMP_M_CLR) : -1;
+        if (m == CORMP_M_KLA) {
+            build_keep_lane(p, w, sc, target, t_lat);
+            sc->built[CORMP_M_KLD] = 1;
+            sc->built[CORMP_M_STOP] = 1;
+        } else if (target_b >= 0) {
+            build_pair(p, w, sc, m, target, CORMP_M_CLR, target_b, t_lat);
+            sc->built[CORMP_M_CLR] = 1;
         } else {
             (void)cormp_build_trajectory(p, w, sc, m, target, t_lat);
         }
