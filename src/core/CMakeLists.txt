@@ -17,3 +17,10 @@ set_target_properties(cormp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # samples or objects: unrolled, their counters and branches cost less (the
 # same operations in the same order, so the same results).
 target_compile_options(cormp_core PRIVATE -fno-math-errno -funroll-loops)
+# The path table is computed two points at a time with SSE2 where the target
+# has it; OFF builds the portable pair of scalars (the same bits: a build
+# with it OFF replays the same bytes).
+option(CORMP_SIMD "SSE2 for the path table where the target has it" ON)
+if(NOT CORMP_SIMD)
+  target_compile_definitions(cormp_core PRIVATE CORMP_NO_SIMD)
+endif()

@@ -51,6 +51,9 @@
  */
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 #include "internal.h"
 
@@ -133,6 +136,89 @@ static double path_ddy(const path_t *pa, double s)
     return (1.0 - b) * cormp_lane_ddy(pa->l0, s) + b * cormp_lane_ddy(pa->lt, s) + (dlt - pa->off0) * bdd + hdd;
 }
 
+/* Two doubles at a time, for the path table: SSE2's packed operations where
+ * the target has them (every x86-64), else a pair of scalars. Either way
+ * each lane is the scalar operation on its own value (IEEE, no
+ * contraction), and v2_min / v2_max are a < b ? a : b and a > b ? a : b per
+ * lane (MINPD, MAXPD), so a table computed two points at a time has the
+ * same bits as one computed point by point (CORMP_NO_SIMD builds the scalar
+ * pair everywhere, to check that). */
+#if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
+typedef __m128d v2_t;
+static inline v2_t v2_splat(double a) { return _mm_set1_pd(a); }
+static inline v2_t v2_pair(double a0, double a1) { return _mm_set_pd(a1, a0); }
+static inline v2_t v2_add(v2_t a, v2_t b) { return _mm_add_pd(a, b); }
+static inline v2_t v2_sub(v2_t a, v2_t b) { return _mm_sub_pd(a, b); }
+static inline v2_t v2_mul(v2_t a, v2_t b) { return _mm_mul_pd(a, b); }
+static inline v2_t v2_div(v2_t a, v2_t b) { return _mm_div_pd(a, b); }
+static inline v2_t v2_min(v2_t a, v2_t b) { return _mm_min_pd(a, b); }
+static inline v2_t v2_max(v2_t a, v2_t b) { return _mm_max_pd(a, b); }
+static inline void v2_store(double *dst, v2_t a) { _mm_storeu_pd(dst, a); }
+#else
+typedef struct {
+    double x0, x1;
+} v2_t;
+static inline v2_t v2_splat(double a)
+{
+    v2_t r;
+    r.x0 = a;
+    r.x1 = a;
+    return r;
+}
+static inline v2_t v2_pair(double a0, double a1)
+{
+    v2_t r;
+    r.x0 = a0;
+    r.x1 = a1;
+    return r;
+}
+static inline v2_t v2_add(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 + b.x0, a.x1 + b.x1);
+}
+static inline v2_t v2_sub(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 - b.x0, a.x1 - b.x1);
+}
+static inline v2_t v2_mul(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 * b.x0, a.x1 * b.x1);
+}
+static inline v2_t v2_div(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 / b.x0, a.x1 / b.x1);
+}
+static inline v2_t v2_min(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 < b.x0 ? a.x0 : b.x0, a.x1 < b.x1 ? a.x1 : b.x1);
+}
+static inline v2_t v2_max(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 > b.x0 ? a.x0 : b.x0, a.x1 > b.x1 ? a.x1 : b.x1);
+}
+static inline void v2_store(double *dst, v2_t a)
+{
+    dst[0] = a.x0;
+    dst[1] = a.x1;
+}
+#endif
+
+/* cormp_clamp(x, lo, hi) for lo <= hi: lo > x ? lo : x, then hi < that ? hi
+ * : that (the same tests, the same result, NaN included). */
+static inline v2_t v2_clamp(v2_t x, v2_t lo, v2_t hi)
+{
+    return v2_min(hi, v2_max(lo, x));
+}
+
+/* cormp_lane_y() at two points (a lane's span has x_start < x_end). */
+static inline v2_t v2_lane_y(const cormp_lane_t *l, v2_t x)
+{
+    v2_t t = v2_clamp(x, v2_splat(l->x_start_m), v2_splat(l->x_end_m));
+    return v2_add(v2_splat(l->c[0]),
+                  v2_mul(t, v2_add(v2_splat(l->c[1]), v2_mul(t, v2_add(v2_splat(l->c[2]),
+                                                                         v2_mul(t, v2_splat(l->c[3])))))));
+}
+
 /* Tabulate the path up to s_max (linear interpolation between samples, y
  * held beyond): meeting points are looked up for every object at every
  * sample, where evaluating the lane polynomials each time would dominate. */
@@ -143,32 +229,28 @@ static void path_table(path_t *pa, double s_max)
     pa->inv_ds = (double)PATH_TAB / pa->s_max;
     double lo, hi;
     {
-        /* path_y() at each point, with the path's constants in locals and
-         * the two keep-lane / lane-change forms apart, so that the loop
-         * has no branch and no reload (the same operations in the same
-         * order) */
+        /* path_y() at the points j * s_max / PATH_TAB, two at a time, each
+         * with path_y()'s operations in its order:
+         *   u = clamp(s / D, 0, 1) (s >= D gives s / D >= 1, so 1),
+         *   b = u u (3 - 2 u), y0 = lane_y(l0, s), dl = lane_y(lt, s) - y0
+         *   (0 on a keep-lane path),
+         *   y = y0 + (1 - b) off0 + b dl + m0 D u (1 - u) (1 - u) */
         const cormp_lane_t *l0 = pa->l0, *lt = pa->lt;
-        const double sm = pa->s_max, D = pa->D, off0 = pa->off0, m0 = pa->m0;
-        double ys[PATH_TAB + 1];
-        if (lt == l0) {
-            for (j = 0; j <= PATH_TAB; j++) {
-                double sj = (double)j * sm / (double)PATH_TAB;
-                double u = sj >= D ? 1.0 : cormp_clamp(sj / D, 0.0, 1.0); /* D >= 1: no division past it */
-                double b = beta(u);
-                double y0 = cormp_lane_y(l0, sj);
-                ys[j] = y0 + (1.0 - b) * off0 + b * 0.0 + m0 * D * u * (1.0 - u) * (1.0 - u);
-            }
-        } else {
-            for (j = 0; j <= PATH_TAB; j++) {
-                double sj = (double)j * sm / (double)PATH_TAB;
-                double u = sj >= D ? 1.0 : cormp_clamp(sj / D, 0.0, 1.0); /* D >= 1: no division past it */
-                double b = beta(u);
-                double y0 = cormp_lane_y(l0, sj);
-                double dl = cormp_lane_y(lt, sj) - y0;
-                ys[j] = y0 + (1.0 - b) * off0 + b * dl + m0 * D * u * (1.0 - u) * (1.0 - u);
-            }
+        const int keep = lt == l0;
+        const v2_t zero = v2_splat(0.0), one = v2_splat(1.0), two = v2_splat(2.0), three = v2_splat(3.0);
+        const v2_t sm = v2_splat(pa->s_max), ntab = v2_splat((double)PATH_TAB), vD = v2_splat(pa->D);
+        const v2_t off0 = v2_splat(pa->off0), m0 = v2_splat(pa->m0);
+        double ys[PATH_TAB + 2]; /* the last pair's second point is past the table */
+        for (j = 0; j <= PATH_TAB; j += 2) {
+            v2_t sj = v2_div(v2_mul(v2_pair((double)j, (double)(j + 1)), sm), ntab);
+            v2_t u = v2_clamp(v2_div(sj, vD), zero, one);
+            v2_t b = v2_mul(v2_mul(u, u), v2_sub(three, v2_mul(two, u)));
+            v2_t y0 = v2_lane_y(l0, sj);
+            v2_t dl = keep ? zero : v2_sub(v2_lane_y(lt, sj), y0);
+            v2_t herm = v2_mul(v2_mul(v2_mul(v2_mul(m0, vD), u), v2_sub(one, u)), v2_sub(one, u));
+            v2_store(&ys[j], v2_add(v2_add(v2_add(y0, v2_mul(v2_sub(one, b), off0)), v2_mul(b, dl)), herm));
         }
-        memcpy(pa->tab, ys, sizeof ys);
+        memcpy(pa->tab, ys, sizeof pa->tab);
     }
     {
         /* in four interleaved chains (independent, so they go in parallel:
