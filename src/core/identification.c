@@ -51,9 +51,6 @@
  */
 #include <math.h>
 #include <string.h>
-#if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
-#include <emmintrin.h>
-#endif
 
 #include "internal.h"
 
@@ -135,73 +132,6 @@ static double path_ddy(const path_t *pa, double s)
     double dlt = cormp_lane_y(pa->lt, s) - cormp_lane_y(pa->l0, s);
     return (1.0 - b) * cormp_lane_ddy(pa->l0, s) + b * cormp_lane_ddy(pa->lt, s) + (dlt - pa->off0) * bdd + hdd;
 }
-
-/* Two doubles at a time, for the path table: SSE2's packed operations where
- * the target has them (every x86-64), else a pair of scalars. Either way
- * each lane is the scalar operation on its own value (IEEE, no
- * contraction), and v2_min / v2_max are a < b ? a : b and a > b ? a : b per
- * lane (MINPD, MAXPD), so a table computed two points at a time has the
- * same bits as one computed point by point (CORMP_NO_SIMD builds the scalar
- * pair everywhere, to check that). */
-#if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
-typedef __m128d v2_t;
-static inline v2_t v2_splat(double a) { return _mm_set1_pd(a); }
-static inline v2_t v2_pair(double a0, double a1) { return _mm_set_pd(a1, a0); }
-static inline v2_t v2_add(v2_t a, v2_t b) { return _mm_add_pd(a, b); }
-static inline v2_t v2_sub(v2_t a, v2_t b) { return _mm_sub_pd(a, b); }
-static inline v2_t v2_mul(v2_t a, v2_t b) { return _mm_mul_pd(a, b); }
-static inline v2_t v2_div(v2_t a, v2_t b) { return _mm_div_pd(a, b); }
-static inline v2_t v2_min(v2_t a, v2_t b) { return _mm_min_pd(a, b); }
-static inline v2_t v2_max(v2_t a, v2_t b) { return _mm_max_pd(a, b); }
-static inline void v2_store(double *dst, v2_t a) { _mm_storeu_pd(dst, a); }
-#else
-typedef struct {
-    double x0, x1;
-} v2_t;
-static inline v2_t v2_splat(double a)
-{
-    v2_t r;
-    r.x0 = a;
-    r.x1 = a;
-    return r;
-}
-static inline v2_t v2_pair(double a0, double a1)
-{
-    v2_t r;
-    r.x0 = a0;
-    r.x1 = a1;
-    return r;
-}
-static inline v2_t v2_add(v2_t a, v2_t b)
-{
-    return v2_pair(a.x0 + b.x0, a.x1 + b.x1);
-}
-static inline v2_t v2_sub(v2_t a, v2_t b)
-{
-    return v2_pair(a.x0 - b.x0, a.x1 - b.x1);
-}
-static inline v2_t v2_mul(v2_t a, v2_t b)
-{
-    return v2_pair(a.x0 * b.x0, a.x1 * b.x1);
-}
-static inline v2_t v2_div(v2_t a, v2_t b)
-{
-    return v2_pair(a.x0 / b.x0, a.x1 / b.x1);
-}
-static inline v2_t v2_min(v2_t a, v2_t b)
-{
-    return v2_pair(a.x0 < b.x0 ? a.x0 : b.x0, a.x1 < b.x1 ? a.x1 : b.x1);
-}
-static inline v2_t v2_max(v2_t a, v2_t b)
-{
-    return v2_pair(a.x0 > b.x0 ? a.x0 : b.x0, a.x1 > b.x1 ? a.x1 : b.x1);
-}
-static inline void v2_store(double *dst, v2_t a)
-{
-    dst[0] = a.x0;
-    dst[1] = a.x1;
-}
-#endif
 
 /* cormp_clamp(x, lo, hi) for lo <= hi: lo > x ? lo : x, then hi < that ? hi
  * : that (the same tests, the same result, NaN included). */

@@ -5,6 +5,10 @@
 #ifndef CORMP_CORE_INTERNAL_H
 #define CORMP_CORE_INTERNAL_H
 
+#if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
+#include <emmintrin.h>
+#endif
+
 #include "cormp/cormp.h"
 
 /* Fixed design constants (not parameters: they shape the models, not the
@@ -57,6 +61,89 @@ static inline double cormp_rss_front(const cormp_params_t *p, double v_front)
 {
     return v_front * v_front / (2.0 * p->rss_brake_max_mps2);
 }
+
+/* Two doubles at a time (the path table, an object's bounds): SSE2's packed
+ * operations where the target has them (every x86-64), else a pair of
+ * scalars. Either way
+ * each lane is the scalar operation on its own value (IEEE, no
+ * contraction), and v2_min / v2_max are a < b ? a : b and a > b ? a : b per
+ * lane (MINPD, MAXPD), so what is computed two at a time has the same bits
+ * as one at a time (CORMP_NO_SIMD builds the scalar pair everywhere, to
+ * check that). */
+#if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
+typedef __m128d v2_t;
+static inline v2_t v2_splat(double a) { return _mm_set1_pd(a); }
+static inline v2_t v2_pair(double a0, double a1) { return _mm_set_pd(a1, a0); }
+static inline v2_t v2_add(v2_t a, v2_t b) { return _mm_add_pd(a, b); }
+static inline v2_t v2_sub(v2_t a, v2_t b) { return _mm_sub_pd(a, b); }
+static inline v2_t v2_mul(v2_t a, v2_t b) { return _mm_mul_pd(a, b); }
+static inline v2_t v2_div(v2_t a, v2_t b) { return _mm_div_pd(a, b); }
+static inline v2_t v2_min(v2_t a, v2_t b) { return _mm_min_pd(a, b); }
+static inline v2_t v2_max(v2_t a, v2_t b) { return _mm_max_pd(a, b); }
+static inline void v2_store(double *dst, v2_t a) { _mm_storeu_pd(dst, a); }
+static inline v2_t v2_load(const double *src) { return _mm_loadu_pd(src); }
+static inline double v2_first(v2_t a) { return _mm_cvtsd_f64(a); }
+static inline double v2_second(v2_t a) { return _mm_cvtsd_f64(_mm_unpackhi_pd(a, a)); }
+#else
+typedef struct {
+    double x0, x1;
+} v2_t;
+static inline v2_t v2_splat(double a)
+{
+    v2_t r;
+    r.x0 = a;
+    r.x1 = a;
+    return r;
+}
+static inline v2_t v2_pair(double a0, double a1)
+{
+    v2_t r;
+    r.x0 = a0;
+    r.x1 = a1;
+    return r;
+}
+static inline v2_t v2_add(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 + b.x0, a.x1 + b.x1);
+}
+static inline v2_t v2_sub(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 - b.x0, a.x1 - b.x1);
+}
+static inline v2_t v2_mul(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 * b.x0, a.x1 * b.x1);
+}
+static inline v2_t v2_div(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 / b.x0, a.x1 / b.x1);
+}
+static inline v2_t v2_min(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 < b.x0 ? a.x0 : b.x0, a.x1 < b.x1 ? a.x1 : b.x1);
+}
+static inline v2_t v2_max(v2_t a, v2_t b)
+{
+    return v2_pair(a.x0 > b.x0 ? a.x0 : b.x0, a.x1 > b.x1 ? a.x1 : b.x1);
+}
+static inline void v2_store(double *dst, v2_t a)
+{
+    dst[0] = a.x0;
+    dst[1] = a.x1;
+}
+static inline v2_t v2_load(const double *src)
+{
+    return v2_pair(src[0], src[1]);
+}
+static inline double v2_first(v2_t a)
+{
+    return a.x0;
+}
+static inline double v2_second(v2_t a)
+{
+    return a.x1;
+}
+#endif
 
 /* ---- lanes (recognition.c) ---- */
 /* Centre line at x (the polynomial evaluated at x clamped to the lane's

@@ -196,15 +196,21 @@ static void predict(const cormp_params_t *p, const cormp_world_t *w, const cormp
             pr->x[k] = o->x_m + D * u;
             pr->y[k] = a0 + u * (a1 + u * (a2 + u * a3));
         }
-        /* bounds in two interleaved halves (independent, so they go in
-         * parallel); every use adds or subtracts hy > 0 first, so which of
-         * -0 and +0 a bound of 0 comes out as makes no difference */
-        lo[0] = lo[1] = hi[0] = hi[1] = o->y_m;
-        for (k = 0; k + 1 < n; k += 2) {
-            lo[0] = cormp_min(lo[0], pr->y[k]);
-            hi[0] = cormp_max(hi[0], pr->y[k]);
-            lo[1] = cormp_min(lo[1], pr->y[k + 1]);
-            hi[1] = cormp_max(hi[1], pr->y[k + 1]);
+        /* bounds in two interleaved halves (even and odd samples: the two
+         * lanes of a v2_t, independent, so they go in parallel); every use
+         * adds or subtracts hy > 0 first, so which of -0 and +0 a bound of 0
+         * comes out as makes no difference */
+        {
+            v2_t lo2 = v2_splat(o->y_m), hi2 = v2_splat(o->y_m);
+            for (k = 0; k + 1 < n; k += 2) {
+                v2_t y2 = v2_load(&pr->y[k]);
+                lo2 = v2_min(lo2, y2);
+                hi2 = v2_max(hi2, y2);
+            }
+            lo[0] = v2_first(lo2);
+            lo[1] = v2_second(lo2);
+            hi[0] = v2_first(hi2);
+            hi[1] = v2_second(hi2);
         }
         if (k < n) {
             lo[0] = cormp_min(lo[0], pr->y[k]);
