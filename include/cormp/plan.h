@@ -216,7 +216,7 @@ typedef struct {
 
 /* Planner context: all state that persists across cycles. Owned by the
  * caller; treat the fields as private (read-only for diagnostics). It is
- * about 100 KB because of the scratch: make it static, not a stack local
+ * about 122 KB because of the scratch: make it static, not a stack local
  * of a small thread. */
 typedef struct {
     cormp_params_t params;
