@@ -57,6 +57,16 @@ target_include_directories(cormp_lcmtypes SYSTEM PUBLIC ${CORMP_LCMTYPES_C_DIR} 
 set_target_properties(cormp_lcmtypes PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Generated code: default warnings only, never -Werror.
 target_compile_options(cormp_lcmtypes PRIVATE -w)
+# LCM's coretypes encode and decode a double through an int64_t pointer to
+# it, which the C aliasing rules do not allow: compiled on its own that cannot
+# go wrong (the caller's stores are done before the call), but link-time
+# optimisation inlines it into the caller, where the compiler may then read
+# the double's bytes before they are stored (it did: a message encoded with
+# uninitialised bytes in a RelWithDebInfo build). So no link-time
+# optimisation for this library, and no aliasing assumptions inside it.
+set_target_properties(cormp_lcmtypes PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF
+  INTERPROCEDURAL_OPTIMIZATION_RELEASE OFF INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO OFF)
+target_compile_options(cormp_lcmtypes PRIVATE -fno-strict-aliasing)
 
 install(FILES ${CORMP_LCM_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/cormp/lcmtypes)
 install(DIRECTORY ${CORMP_LCMTYPES_PY_DIR}/cormp DESTINATION ${CMAKE_INSTALL_DATADIR}/cormp/python
