@@ -209,8 +209,8 @@ typedef struct {
      * target acceleration was 0 or the lead-following law was below both
      * targets (so KLS's trajectory is a copy of KLA's) */
     uint8_t kls_is_kla;
-    /* trajectory m already built this cycle, together with the maneuver it
-     * was paired with (CLR with CLL, KLD with KLA) */
+    /* trajectory m already built this cycle, together with the maneuver
+     * it was grouped with (CLR with CLL; KLD and STOP with KLA) */
     uint8_t built[CORMP_N_MANEUVERS];
 } cormp_scene_t;
 

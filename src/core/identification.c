@@ -1025,9 +1025,9 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     return 0;
 }
 
-/* Two maneuvers' trajectories built together (neither STOP): their
- * profiles integrated side by side (integrate2()), the same results as
- * building one after the other. */
+/* Two maneuvers' trajectories built together (CLL and CLR; neither may be
+ * STOP, which fits its profile): their profiles integrated side by side
+ * (integrate2()), the same results as building one after the other. */
 static void build_pair(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m_a, int target_a,
                        int m_b, int target_b, double t_lat_s)
 {
