@@ -474,6 +474,18 @@ typedef struct {
     int target_free;  /* lane change target has no lead */
 } prof_t;
 
+/* A trajectory being built, from build_begin() to build_end(): the
+ * profile's settings, the first path estimate and the lead candidates on
+ * it. */
+typedef struct {
+    prof_t pf;
+    path_t path;
+    int nc;
+    uint8_t idx[CORMP_MAX_OBJECTS];
+    double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
+    double hy_need[CORMP_MAX_OBJECTS];
+} build_t;
+
 /* One profile being integrated: its constants in the struct (the stores
  * into tr could alias the parameters for the compiler, which would reload
  * them at every sample) and its state from sample to sample. */
@@ -487,12 +499,13 @@ typedef struct {
 } integ_t;
 
 static void integ_init(integ_t *it, const cormp_params_t *p, const cormp_world_t *w, cormp_traj_t *tr,
-                       const prof_t *pf, const path_t *path, const uint8_t *idx, int nc)
+                       const build_t *b)
 {
+    const prof_t *pf = &b->pf;
     it->tr = tr;
-    it->path = path;
-    it->idx = idx;
-    it->nc = nc;
+    it->path = &b->path;
+    it->idx = b->idx;
+    it->nc = b->nc;
     it->m = pf->m;
     it->kld_follow = pf->kld_follow;
     it->target_free = pf->target_free;
@@ -603,11 +616,12 @@ static double integ_finish(integ_t *it, int n, int *kls_same)
 /* Integrate the profile of one maneuver; returns the stopping position of
  * the centre (s at standstill, or s_N + v_N^2 / 2b for STOP). */
 static double integrate(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, cormp_traj_t *tr,
-                        int n, const prof_t *pf, const path_t *path, const uint8_t *idx, int nc, int *kls_same)
+                        const build_t *b, int *kls_same)
 {
+    const int n = (int)sc->n_samples;
     integ_t it;
     int k;
-    integ_init(&it, p, w, tr, pf, path, idx, nc);
+    integ_init(&it, p, w, tr, b);
     for (k = 0; k < n - 1; k++) {
         integ_step(p, sc, &it, k);
     }
@@ -618,21 +632,15 @@ static double integrate(const cormp_params_t *p, const cormp_world_t *w, const c
  * same arithmetic as integrate()'s, but the two chains of dependent
  * operations (a sample's step needs the one before) are independent of
  * each other, so the processor runs them in parallel. */
-static void integrate2(const cormp_params_t *p, const cormp_world_t *w, const cormp_scene_t *sc, int n,
-                       cormp_traj_t *tr_a, const prof_t *pf_a, const path_t *path_a, const uint8_t *idx_a, int nc_a,
-                       int *kls_same_a, cormp_traj_t *tr_b, const prof_t *pf_b, const path_t *path_b,
-                       const uint8_t *idx_b, int nc_b)
+static void integrate2(const cormp_params_t *p, const cormp_scene_t *sc, int n, integ_t *ia, integ_t *ib)
 {
-    integ_t ia, ib;
     int k;
-    integ_init(&ia, p, w, tr_a, pf_a, path_a, idx_a, nc_a);
-    integ_init(&ib, p, w, tr_b, pf_b, path_b, idx_b, nc_b);
     for (k = 0; k < n - 1; k++) {
-        integ_step(p, sc, &ia, k);
-        integ_step(p, sc, &ib, k);
+        integ_step(p, sc, ia, k);
+        integ_step(p, sc, ib, k);
     }
-    (void)integ_finish(&ia, n, kls_same_a);
-    (void)integ_finish(&ib, n, NULL);
+    (void)integ_finish(ia, n, NULL);
+    (void)integ_finish(ib, n, NULL);
 }
 
 /* Three profiles side by side (KLA, KLD and STOP's first integration);
@@ -730,18 +738,6 @@ static int lane_at_in(const cormp_world_t *w, const uint8_t cand[CORMP_MAX_LANES
     }
     return best;
 }
-
-/* A trajectory being built, from build_begin() to build_end(): the
- * profile's settings, the first path estimate and the lead candidates on
- * it. */
-typedef struct {
-    prof_t pf;
-    path_t path;
-    int nc;
-    uint8_t idx[CORMP_MAX_OBJECTS];
-    double sx0[CORMP_MAX_OBJECTS], sd[CORMP_MAX_OBJECTS];
-    double hy_need[CORMP_MAX_OBJECTS];
-} build_t;
 
 /* The first path estimate, its lead candidates and the profile's settings. */
 static void build_begin(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, int target_lane,
@@ -883,10 +879,10 @@ static void stop_fit(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
                      double end0)
 {
     cormp_traj_t *tr = &sc->traj[CORMP_M_STOP];
-    int n = (int)sc->n_samples, it;
+    int it;
     double v0 = w->ego.speed_mps;
     for (it = 0; it < CORMP_STOP_ITER; it++) {
-        double end = it == 0 ? end0 : integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
+        double end = it == 0 ? end0 : integrate(p, w, sc, tr, b, NULL);
         if (end <= d + 0.05 || d <= 0.05) {
             break;
         }
@@ -898,7 +894,7 @@ static void stop_fit(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
         b->pf.b_stop = cormp_min(-p->a_min_mps2, b->pf.b_stop * cormp_max(1.1, end / cormp_max(d, 0.1)) + 0.05);
     }
     if (it == CORMP_STOP_ITER) {
-        double end = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
+        double end = integrate(p, w, sc, tr, b, NULL);
         tr->dyn_fail = (uint8_t)(end > d + 0.05);
     }
     if (d <= 0.05 && v0 > 0.1) {
@@ -910,18 +906,17 @@ static void stop_fit(const cormp_params_t *p, const cormp_world_t *w, cormp_scen
 static void build_profile(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m, build_t *b)
 {
     cormp_traj_t *tr = &sc->traj[m];
-    int n = (int)sc->n_samples;
 
     if (m == CORMP_M_STOP) {
         double d = 0.0;
         int point = stop_begin(p, w, sc, b, &d);
-        double end0 = integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, NULL);
+        double end0 = integrate(p, w, sc, tr, b, NULL);
         if (point) {
             stop_fit(p, w, sc, b, d, end0);
         }
     } else {
         int kls_same = 0;
-        (void)integrate(p, w, sc, tr, n, &b->pf, &b->path, b->idx, b->nc, &kls_same);
+        (void)integrate(p, w, sc, tr, b, &kls_same);
         if (m == CORMP_M_KLA) {
             sc->kls_is_kla = (uint8_t)kls_same;
         }
@@ -1015,6 +1010,9 @@ static void build_end(const cormp_params_t *p, const cormp_world_t *w, cormp_sce
     }
 }
 
+/* Any maneuver built alone; cormp_identify builds CLL with CLR and KLA with
+ * KLD and STOP when it can (build_lane_changes(), build_keep_lane()), with
+ * the same results. */
 int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m,
                            int target_lane, double t_lat_s)
 {
@@ -1025,23 +1023,21 @@ int cormp_build_trajectory(const cormp_params_t *p, const cormp_world_t *w, corm
     return 0;
 }
 
-/* Two maneuvers' trajectories built together (CLL and CLR; neither may be
- * STOP, which fits its profile): their profiles integrated side by side
- * (integrate2()), the same results as building one after the other. */
-static void build_pair(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int m_a, int target_a,
-                       int m_b, int target_b, double t_lat_s)
+/* CLL and CLR built together (both target lanes exist): their profiles
+ * integrated side by side (integrate2()), the same results as building one
+ * after the other. */
+static void build_lane_changes(const cormp_params_t *p, const cormp_world_t *w, cormp_scene_t *sc, int target_l,
+                               int target_r, double t_lat_s)
 {
     build_t a, b;
-    int kls_same = 0;
-    build_begin(p, w, sc, m_a, target_a, t_lat_s, &a);
-    build_begin(p, w, sc, m_b, target_b, t_lat_s, &b);
-    integrate2(p, w, sc, (int)sc->n_samples, &sc->traj[m_a], &a.pf, &a.path, a.idx, a.nc, &kls_same, &sc->traj[m_b],
-               &b.pf, &b.path, b.idx, b.nc);
-    if (m_a == CORMP_M_KLA) {
-        sc->kls_is_kla = (uint8_t)kls_same;
-    }
-    build_end(p, w, sc, m_a, target_a, t_lat_s, &a);
-    build_end(p, w, sc, m_b, target_b, t_lat_s, &b);
+    integ_t ia, ib;
+    build_begin(p, w, sc, CORMP_M_CLL, target_l, t_lat_s, &a);
+    build_begin(p, w, sc, CORMP_M_CLR, target_r, t_lat_s, &b);
+    integ_init(&ia, p, w, &sc->traj[CORMP_M_CLL], &a);
+    integ_init(&ib, p, w, &sc->traj[CORMP_M_CLR], &b);
+    integrate2(p, sc, (int)sc->n_samples, &ia, &ib);
+    build_end(p, w, sc, CORMP_M_CLL, target_l, t_lat_s, &a);
+    build_end(p, w, sc, CORMP_M_CLR, target_r, t_lat_s, &b);
 }
 
 /* KLA, KLD and STOP built together on the ego's lane: the three profiles
@@ -1059,9 +1055,9 @@ static void build_keep_lane(const cormp_params_t *p, const cormp_world_t *w, cor
     build_begin(p, w, sc, CORMP_M_KLD, target, t_lat_s, &b);
     build_begin(p, w, sc, CORMP_M_STOP, target, t_lat_s, &c);
     point = stop_begin(p, w, sc, &c, &d);
-    integ_init(&ia, p, w, &sc->traj[CORMP_M_KLA], &a.pf, &a.path, a.idx, a.nc);
-    integ_init(&ib, p, w, &sc->traj[CORMP_M_KLD], &b.pf, &b.path, b.idx, b.nc);
-    integ_init(&ic, p, w, &sc->traj[CORMP_M_STOP], &c.pf, &c.path, c.idx, c.nc);
+    integ_init(&ia, p, w, &sc->traj[CORMP_M_KLA], &a);
+    integ_init(&ib, p, w, &sc->traj[CORMP_M_KLD], &b);
+    integ_init(&ic, p, w, &sc->traj[CORMP_M_STOP], &c);
     end0 = integrate3(p, sc, n, &ia, &ib, &ic, &kls_same);
     sc->kls_is_kla = (uint8_t)kls_same;
     if (point) {
@@ -1728,7 +1724,7 @@ void cormp_identify(const cormp_params_t *p, const cormp_world_t *w, cormp_scene
             sc->built[CORMP_M_KLD] = 1;
             sc->built[CORMP_M_STOP] = 1;
         } else if (target_b >= 0) {
-            build_pair(p, w, sc, m, target, CORMP_M_CLR, target_b, t_lat);
+            build_lane_changes(p, w, sc, target, target_b, t_lat);
             sc->built[CORMP_M_CLR] = 1;
         } else {
             (void)cormp_build_trajectory(p, w, sc, m, target, t_lat);

@@ -31,8 +31,8 @@
 #define CORMP_LC_PROGRESS_M 0.25   /* lateral progress that renews a lane change commitment */
 
 /* A hot function the compiler should inline at every call even where its
- * size would make it decline (a per-sample step called from two loops): its
- * state is then kept in registers, not in memory. */
+ * size would make it decline (a per-sample step called from three loops):
+ * its state is then kept in registers, not in memory. */
 #if defined(__GNUC__)
 #define CORMP_ALWAYS_INLINE static inline __attribute__((always_inline))
 #else
@@ -64,12 +64,11 @@ static inline double cormp_rss_front(const cormp_params_t *p, double v_front)
 
 /* Two doubles at a time (the path table, an object's bounds): SSE2's packed
  * operations where the target has them (every x86-64), else a pair of
- * scalars. Either way
- * each lane is the scalar operation on its own value (IEEE, no
- * contraction), and v2_min / v2_max are a < b ? a : b and a > b ? a : b per
- * lane (MINPD, MAXPD), so what is computed two at a time has the same bits
- * as one at a time (CORMP_NO_SIMD builds the scalar pair everywhere, to
- * check that). */
+ * scalars. Either way each lane is the scalar operation on its own value
+ * (IEEE, no contraction), and v2_min / v2_max are a < b ? a : b and
+ * a > b ? a : b per lane (MINPD, MAXPD), so what is computed two at a time
+ * has the same bits as one at a time (CORMP_NO_SIMD builds the scalar pair
+ * everywhere, to check that). */
 #if defined(__SSE2__) && !defined(CORMP_NO_SIMD)
 typedef __m128d v2_t;
 static inline v2_t v2_splat(double a) { return _mm_set1_pd(a); }

@@ -342,6 +342,20 @@ static void speed_sample(const cormp_eval_t *e, double v0, double vlo, double vh
     *a_out = a;
 }
 
+/* Sample k of the speed profile: its speed, the trapezoid weight in *w_int,
+ * and its acceleration and speed-offset terms added to *j_a and *j_v (the
+ * same for a path with and without geometry). */
+static inline double speed_terms(const cormp_eval_t *e, double v0, double vlo, double vhi, double vlim, int k,
+                                 double dt, double *w_int, double *j_a, double *j_v)
+{
+    double v, a;
+    speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
+    *w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
+    *j_a += a * a * *w_int;
+    *j_v += (v - vlim) * (v - vlim) * *w_int;
+    return v;
+}
+
 /* Integrate the SM1 terms along one maneuver's path and speed profile. */
 static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *cp, const cormp_world_t *w,
                        const cormp_eval_t *e, traj_terms_t *t)
@@ -390,20 +404,12 @@ static void traj_terms(const cormp_baseline_params_t *bp, const cormp_params_t *
          * lateral terms would be sums of exact zeros, they stay 0, and the
          * speed profile has a loop of its own (lighter than the one below). */
         for (int k = 0; k <= TIME_SAMPLES; k++) {
-            double v, a;
-            speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
-            double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
-            j_a += a * a * w_int;
-            j_v += (v - vlim) * (v - vlim) * w_int;
+            double w_int, v = speed_terms(e, v0, vlo, vhi, vlim, k, dt, &w_int, &j_a, &j_v);
             s += v * dt;
         }
     } else {
         for (int k = 0; k <= TIME_SAMPLES; k++) {
-            double v, a;
-            speed_sample(e, v0, vlo, vhi, k * dt, &v, &a);
-            double w_int = (k == 0 || k == TIME_SAMPLES) ? 0.5 * dt : dt; /* trapezoid */
-            j_a += a * a * w_int;
-            j_v += (v - vlim) * (v - vlim) * w_int;
+            double w_int, v = speed_terms(e, v0, vlo, vhi, vlim, k, dt, &w_int, &j_a, &j_v);
             double kappa = 0.0, heading = 0.0, xx = s;
             if (path_len > 1e-6) {
                 while (seg < PATH_SAMPLES - 1 && s_tab[seg + 1] < s) {
